@@ -1,0 +1,11 @@
+# Google Benchmark programs: speed and memory targets are checked here, never in unit tests.
+# Each part adds its own bench_<part>.cpp below; scripts/bench.sh runs them all and prints
+# the figures that docs/performance.md reports.
+find_package(benchmark REQUIRED)
+
+function(microsteer_add_benchmark name)
+  cmake_parse_arguments(B "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${B_SOURCES})
+  target_link_libraries(${name} PRIVATE ${B_LIBS} benchmark::benchmark)
+  microsteer_target_defaults(${name})
+endfunction()

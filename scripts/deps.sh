@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# Installs exactly the Debian packages microsteer needs to build, test and run.
+# Idempotent: installs only what is missing, runs apt-get update at most once.
+set -euo pipefail
+
+packages=(
+  # toolchain
+  g++ cmake ninja-build pkg-config git
+  # libraries
+  qt6-base-dev libqt6charts6-dev
+  # OpenCVConfig.cmake ships only in libopencv-dev; we link core, imgproc, videoio, imgcodecs
+  # (and features2d in bench/ for the SimpleBlobDetector baseline), never highgui.
+  libopencv-dev
+  libeigen3-dev libusb-1.0-0-dev libaravis-dev nlohmann-json3-dev
+  # tests and benchmarks
+  libgtest-dev libgmock-dev libbenchmark-dev
+  # a display for the GUI smoke test and screenshots, and fonts so text renders
+  xvfb xauth fonts-dejavu-core
+  # formatting
+  clang-format
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  status=$(dpkg-query -W -f='${db:Status-Status}' "$p" 2>/dev/null || true)
+  [[ "$status" == "installed" ]] || missing+=("$p")
+done
+
+if [[ ${#missing[@]} -eq 0 ]]; then
+  echo "deps: all ${#packages[@]} packages present"
+  exit 0
+fi
+
+if [[ $(id -u) -ne 0 ]]; then
+  sudo_cmd=(sudo)
+else
+  sudo_cmd=()
+fi
+echo "deps: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+"${sudo_cmd[@]}" apt-get update -qq
+"${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"

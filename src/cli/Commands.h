@@ -1,0 +1,16 @@
+#pragma once
+// Every microsteer-cli subcommand: one function each, in its own file. Each returns the
+// process exit status (0 success, 1 runtime failure, 2 bad usage) and throws UsageError for a
+// bad flag or value.
+
+#include <ostream>
+#include <string>
+#include <vector>
+
+namespace microsteer::cli {
+
+using CommandArgs = std::vector<std::string>;
+
+// (one line per command, added with the command's file)
+
+}  // namespace microsteer::cli

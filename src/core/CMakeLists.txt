@@ -1,0 +1,10 @@
+# core: value types shared by every part. STL and Eigen only: no Qt, no OpenCV, no I/O.
+add_library(microsteer_core STATIC
+  Result.cpp
+)
+target_include_directories(microsteer_core PUBLIC
+  ${MICROSTEER_INCLUDE_DIR}
+  ${PROJECT_BINARY_DIR}/generated
+)
+target_link_libraries(microsteer_core PUBLIC Eigen3::Eigen)
+microsteer_target_defaults(microsteer_core)
