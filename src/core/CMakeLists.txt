@@ -1,6 +1,8 @@
 # core: value types shared by every part. STL and Eigen only: no Qt, no OpenCV, no I/O.
 add_library(microsteer_core STATIC
+  OverlayScene.cpp
   Result.cpp
+  Telemetry.cpp
 )
 target_include_directories(microsteer_core PUBLIC
   ${MICROSTEER_INCLUDE_DIR}

@@ -1,0 +1,51 @@
+#pragma once
+// The running loop: a capture thread publishes the newest frame into a latest-value slot;
+// the loop thread tracks, controls and commands the coils once per frame; observers read
+// snapshots. Nothing on the frame path waits for the GUI, the disk or an observer's lock.
+//
+// Lifetime: construct with open devices, start(), and stop() (or destroy): stop ends the
+// loop, safe-stops the coils, and joins every thread.
+
+#include <functional>
+#include <memory>
+
+#include "microsteer/pipeline/Devices.h"
+#include "microsteer/pipeline/LoopCommand.h"
+#include "microsteer/pipeline/LoopSnapshot.h"
+#include "microsteer/pipeline/PipelineSettings.h"
+
+namespace microsteer::pipeline {
+
+class ClosedLoop {
+public:
+    ClosedLoop(Devices devices, PipelineSettings settings);
+    ~ClosedLoop();
+    ClosedLoop(const ClosedLoop&) = delete;
+    ClosedLoop& operator=(const ClosedLoop&) = delete;
+
+    void start();
+    // Idempotent. Zeroes the coils before it returns.
+    void stop();
+    bool running() const;
+
+    // Thread-safe; never blocks on the loop.
+    void post(LoopCommand command);
+    // Coils to zero and disarm at once, from the calling thread; the loop stays disarmed
+    // until an explicit Arm. noexcept: callable from any failure path.
+    void emergencyStop() noexcept;
+
+    // The newest snapshot (nullptr before the first frame). Cheap: a shared_ptr copy.
+    std::shared_ptr<const LoopSnapshot> latestSnapshot() const;
+
+    // Called on the loop thread after each frame, with that frame's snapshot (for the
+    // recorder and for tests). Set before start(); must not block.
+    void setFrameObserver(std::function<void(const std::shared_ptr<const LoopSnapshot>&)> observer);
+
+    const PipelineSettings& settings() const;
+
+private:
+    class Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace microsteer::pipeline

@@ -1,0 +1,31 @@
+#pragma once
+// The devices a loop runs on, chosen by configuration: "sim" (the default: one simulated
+// world shared by the simulated microscope and the simulated coils), or real ones.
+
+#include <memory>
+
+#include "microsteer/camera/FrameSource.h"
+#include "microsteer/coils/CoilDriver.h"
+#include "microsteer/core/ImageToLab.h"
+#include "microsteer/core/Result.h"
+#include "microsteer/pipeline/PipelineSettings.h"
+
+namespace microsteer::sim {
+class World;
+}
+
+namespace microsteer::pipeline {
+
+struct Devices {
+    std::unique_ptr<FrameSource> camera;
+    std::unique_ptr<CoilDriver> coils;
+    // Set when the simulated world is in use (for ground truth and the Source panel).
+    std::shared_ptr<sim::World> world;
+    // How the camera's pixels map to the lab frame.
+    ImageToLab image_to_lab{1.0, 1};
+};
+
+// Opens the camera and the coils the settings name. Errors name the device and what to do.
+Result<Devices> openDevices(const PipelineSettings& settings);
+
+}  // namespace microsteer::pipeline

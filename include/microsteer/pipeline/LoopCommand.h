@@ -1,0 +1,43 @@
+#pragma once
+// Commands from the GUI or the CLI to the loop. Posted from any thread; the loop drains them
+// once per frame before it tracks (ClosedLoop::post). Emergency stop is not a command: it
+// acts at once, from the calling thread (ClosedLoop::emergencyStop).
+
+#include <limits>
+#include <variant>
+#include <vector>
+
+#include "microsteer/control/ControllerSettings.h"
+#include "microsteer/core/Vec2.h"
+#include "microsteer/vision/DetectorSettings.h"
+
+namespace microsteer::pipeline {
+
+// Select the detection nearest to a point, within a radius (infinity: however far).
+struct SelectRobotAt {
+    PixelVec point_px{};
+    double radius_px{std::numeric_limits<double>::infinity()};
+};
+struct ClearSelection {};
+struct SetTarget {
+    LabVec_um target_um{};
+};
+// A path as drawn (the controller resamples it to the node spacing and smooths it).
+struct SetPath {
+    std::vector<LabVec_um> path_um;
+};
+struct ClearGoal {};
+// Arming is always explicit; after a fault it is the only way back.
+struct Arm {};
+struct Disarm {};
+struct UpdateControllerSettings {
+    control::ControllerSettings settings;
+};
+struct UpdateDetectorSettings {
+    vision::DetectorSettings settings;
+};
+
+using LoopCommand = std::variant<SelectRobotAt, ClearSelection, SetTarget, SetPath, ClearGoal,
+                                 Arm, Disarm, UpdateControllerSettings, UpdateDetectorSettings>;
+
+}  // namespace microsteer::pipeline

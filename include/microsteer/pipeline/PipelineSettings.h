@@ -1,0 +1,49 @@
+#pragma once
+// Every setting of a session, in one value: the same JSON the CLI's --config takes and the
+// GUI's Session > Export writes (see pipeline/SettingsJson.h).
+
+#include <string>
+
+#include "microsteer/coils/CurrentLimits.h"
+#include "microsteer/control/ControllerSettings.h"
+#include "microsteer/sim/SimulationSettings.h"
+#include "microsteer/vision/DetectorSettings.h"
+
+namespace microsteer::pipeline {
+
+struct SourceSettings {
+    // "sim" | "opencv:N" | "opencv:<pipeline>" | "file:PATH" | "images:PATTERN" | "genicam:ID"
+    std::string spec{"sim"};
+    // Micrometres per pixel for real cameras (the simulator knows its own).
+    double um_per_px{0.345};
+    // Frames per second for image sequences (timestamps), 0 = the source's own.
+    double fps{0.0};
+};
+
+struct CoilSettings {
+    // "sim" | "tty:/dev/ttyACM0" | "usb:VID:PID[:serial]"
+    std::string spec{"sim"};
+    std::string protocol{"v1"};  // "v1" | "serialtransfer"
+    int baud{115200};
+    std::string calibration_file;  // empty: ideal Helmholtz pairs
+    coils::CurrentLimits limits{};
+    double camera_rotation_deg{0.0};  // image axes -> coil axes
+    bool camera_mirror{false};
+};
+
+struct TrackingSettings {
+    vision::DetectorSettings detector{};
+    double select_radius_um{10.0};      // a click selects the nearest robot within this
+    double max_coast_s{0.5};            // robot not found for longer: lost, field off
+    double full_detection_interval_s{0.1};  // how often everything in view is detected
+};
+
+struct PipelineSettings {
+    SourceSettings source{};
+    sim::SimulationSettings simulation{};
+    TrackingSettings tracking{};
+    control::ControllerSettings control{};
+    CoilSettings coils{};
+};
+
+}  // namespace microsteer::pipeline
