@@ -1,0 +1,82 @@
+#pragma once
+// Stable identities for every particle in view: the trackpy link(search_range, memory)
+// equivalent, with a constant-velocity prediction.
+//
+// Each frame, every live track predicts its position; track–detection pairs closer than the
+// search range are candidate links; the pairs are split into independent clusters and each
+// cluster is solved exactly (Hungarian algorithm on squared distances, with "no link" costing
+// search_range²), so the assignment is globally consistent. Unmatched detections start new
+// tracks; unmatched tracks are remembered for `memory` frames.
+
+#include <span>
+#include <vector>
+
+#include "microsteer/core/Vec2.h"
+#include "microsteer/vision/Detection.h"
+
+namespace microsteer::vision {
+
+struct Track {
+    int id{0};
+    // Last measured position (tracks in memory keep the position where they were last seen).
+    PixelVec position_px{};
+    PixelVec velocity_px_s{};
+    // 0 when matched in the last frame.
+    int missed_frames{0};
+    Detection last{};
+};
+
+struct MultiObjectTrackerSettings {
+    double search_range_px{5.0};
+    // Frames a track may go unmatched before it is dropped (trackpy's memory).
+    int memory_frames{3};
+    // Use the constant-velocity prediction. Off for diffusing particles (their velocity is
+    // noise, as trackpy assumes); on for swimmers and driven robots.
+    bool predict_velocity{true};
+    // Velocity smoothing: v ← v + alpha·(v_measured − v).
+    double velocity_alpha{0.5};
+};
+
+class MultiObjectTracker {
+  public:
+    explicit MultiObjectTracker(MultiObjectTrackerSettings settings = {});
+
+    void update(std::span<const Detection> detections, double time_s);
+    // Live tracks, including those in memory (missed_frames > 0).
+    std::span<const Track> tracks() const { return tracks_; }
+    // For each detection of the last update, the id of the track it belongs to.
+    std::span<const int> detectionIds() const { return detection_ids_; }
+    void reset();
+
+    const MultiObjectTrackerSettings& settings() const { return settings_; }
+
+  private:
+    void solveCluster(std::span<const int> track_indices, std::span<const int> det_indices,
+                      std::span<const Detection> detections);
+
+    MultiObjectTrackerSettings settings_;
+    std::vector<Track> tracks_;
+    std::vector<PixelVec> predicted_;
+    std::vector<int> detection_ids_;
+    std::vector<int> det_to_track_;  // index into tracks_, -1 = none
+    std::vector<int> track_to_det_;
+    int next_id_{0};
+    bool have_time_{false};
+    double last_time_s_{0.0};
+
+    // Work buffers.
+    std::vector<int> grid_heads_;
+    std::vector<int> grid_next_;
+    std::vector<int> parent_;
+    std::vector<std::pair<int, int>> pairs_;
+    std::vector<int> cluster_tracks_;
+    std::vector<int> cluster_dets_;
+    std::vector<double> cost_;
+    std::vector<double> u_, v_;
+    std::vector<int> p_, way_;
+    std::vector<double> minv_;
+    std::vector<char> used_;
+    std::vector<Track> next_tracks_;
+};
+
+}  // namespace microsteer::vision
