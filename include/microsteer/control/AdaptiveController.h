@@ -1,0 +1,42 @@
+#pragma once
+// The adaptive steering law: every frame, the velocity over an N chosen from the heading's
+// SNR feeds the continuous offset estimate; the field is aimed at the desired heading
+// (from the position predicted at actuation time toward the aim point) plus the offset.
+
+#include "microsteer/control/ControllerSettings.h"
+#include "microsteer/control/OffsetEstimator.h"
+#include "microsteer/control/VelocityEstimator.h"
+#include "microsteer/core/Vec2.h"
+
+namespace microsteer::control {
+
+class AdaptiveController {
+  public:
+    explicit AdaptiveController(const ControllerSettings& s);
+
+    void reset();
+    void setSettings(const ControllerSettings& s);
+
+    // Feed one valid position (call first in a frame).
+    void observe(double time_s, LabVec_um position_um);
+    // The robot's position expected when the next field takes effect.
+    LabVec_um predictedPosition_um() const;
+    // Field direction (unit) that makes the robot move from the predicted position toward
+    // aim_um. Before any estimate the offset is taken as 0.
+    Vec2 fieldDirectionToward(LabVec_um aim_um) const;
+    // Record the field actually applied from time_s on (call last in a frame).
+    void noteField(double time_s, Vec2 direction, bool on);
+    // The track was lost: drop the velocity history (the offset estimate is kept).
+    void trackLost(double time_s);
+
+    const VelocityEstimate& velocity() const { return velocity_; }
+    const OffsetEstimator& offset() const { return offset_; }
+
+  private:
+    ControllerSettings s_;
+    VelocityEstimator positions_;
+    OffsetEstimator offset_;
+    VelocityEstimate velocity_{};
+};
+
+}  // namespace microsteer::control

@@ -1,0 +1,101 @@
+#pragma once
+// Every tunable of the steering controller, with the defaults the trials were run with.
+// Units are in the names; angles in radians.
+
+#include "microsteer/core/Angles.h"
+
+namespace microsteer::control {
+
+// Paper: Algorithm 1 exactly as published (fixed N, field held for N positions).
+// Adaptive: N from the heading SNR, offset estimated every frame, latency compensated.
+enum class ControllerMode { Paper = 1, Adaptive };
+
+// NodeByNode: Algorithm 2 (aim at node i until closer than arrival_threshold_um, then i+1).
+// PurePursuit: aim at the point lookahead_um ahead of the robot's projection on the path.
+enum class PathFollowing { NodeByNode = 1, PurePursuit };
+
+// What to do after the last node: orbit it (Hold) or switch the field off (Stop).
+enum class EndOfPath { Hold = 1, Stop };
+
+struct ControllerSettings {
+    ControllerMode mode{ControllerMode::Adaptive};
+    // In-plane field magnitude; the direction is what the controller chooses.
+    double field_magnitude_mT{1.0};
+
+    // --- velocity estimate ---
+    // The paper's N: positions per Algorithm 1 iteration (10 frames = 0.33 s at 30 fps).
+    int paper_window_n{10};
+    // Adaptive mode with adaptive_n=false: velocity over this many seconds (frame-rate free).
+    double velocity_window_s{0.33};
+    // Adaptive mode: pick the smallest N whose heading SNR reaches target_heading_snr.
+    bool adaptive_n{true};
+    // SNR 8 is a heading noise of about 1/8 rad = 7 deg per sample, averaged further below.
+    double target_heading_snr{8.0};
+    int adaptive_n_min{4};
+    int adaptive_n_max{45};
+
+    // --- offset estimate (adaptive) ---
+    // Sliding window of the circular mean; 4 s follows a 30 deg/min drift with ~1 deg lag.
+    double offset_window_s{4.0};
+    // Samples whose velocity window starts less than this after a big field change are
+    // excluded: the moment needs ~0.5 s at 1 mT to align with a new field direction.
+    double field_settle_s{0.45};
+    // A field direction change larger than this (relative to the last reference) restarts
+    // the settle time.
+    double field_change_threshold_rad{degToRad(20.0)};
+    // Once the estimate is confident, samples further than this from it are rejected.
+    double outlier_threshold_rad{degToRad(50.0)};
+    // Samples slower than this, or with a heading SNR below min_sample_snr, are ignored.
+    double min_speed_um_s{2.0};
+    double min_sample_snr{3.0};
+
+    // --- goals ---
+    // Target reached / node reached when closer than this.
+    double arrival_threshold_um{4.0};
+    // Drawn paths are resampled to this node spacing (after smoothing).
+    double node_spacing_um{8.0};
+    // Moving-average half width used to smooth a drawn path before resampling.
+    double path_smoothing_um{6.0};
+    PathFollowing path_following{PathFollowing::PurePursuit};
+    double lookahead_um{6.0};
+    EndOfPath end_of_path{EndOfPath::Hold};
+
+    // --- planner (target goals only) ---
+    bool planner_enabled{false};
+    // Obstacles are inflated by their radius + robot_radius_um + obstacle_margin_um.
+    double obstacle_margin_um{3.0};
+    double robot_radius_um{2.35};
+    double planner_cell_um{2.0};
+    // Border of free space around start, goal and obstacles in the planning grid.
+    double planner_border_um{30.0};
+    // Do not replan more often than this (an obstacle that keeps moving would thrash).
+    double replan_min_interval_s{0.5};
+
+    // --- holding ---
+    // The robot cannot stop: at the target it keeps being steered at the target point and
+    // orbits it. If it is pushed further than this away, the controller approaches again.
+    double hold_release_um{20.0};
+
+    // --- latency ---
+    // Expected time from the frame's capture to the field taking effect (processing plus
+    // about half a frame period, since a command lasts one frame). Adaptive mode steers
+    // from the position predicted this far ahead; paper mode ignores it.
+    double expected_latency_s{0.02};
+    // A gap in valid positions longer than this restarts the velocity history.
+    double max_track_gap_s{0.5};
+
+    // The defaults for a mode: Paper uses Algorithm 2 (node by node) and no latency
+    // compensation, as published; Adaptive uses pure pursuit.
+    static ControllerSettings forMode(ControllerMode m) {
+        ControllerSettings s;
+        s.mode = m;
+        if (m == ControllerMode::Paper) {
+            s.path_following = PathFollowing::NodeByNode;
+            s.expected_latency_s = 0.0;
+            s.adaptive_n = false;
+        }
+        return s;
+    }
+};
+
+}  // namespace microsteer::control

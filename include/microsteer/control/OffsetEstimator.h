@@ -1,0 +1,77 @@
+#pragma once
+// Continuous estimate of the magnetic offset alpha (moment angle relative to heading): the
+// speed-weighted circular mean of angle(B) - angle(v) over a sliding time window, using
+// only samples whose velocity window started after the field had settled, with outlier
+// rejection and a confidence value. A drifting alpha is followed with a lag of about half
+// the window.
+
+#include <cstddef>
+
+#include "microsteer/control/RingBuffer.h"
+#include "microsteer/core/Vec2.h"
+
+namespace microsteer::control {
+
+struct OffsetEstimatorSettings {
+    double window_s{4.0};
+    double settle_s{0.45};
+    double field_change_threshold_rad{0.35};
+    double outlier_threshold_rad{0.87};
+    double min_speed_um_s{2.0};
+    double min_sample_snr{3.0};
+    // Samples (frames) for the confidence to reach 1 - 1/e of the resultant length.
+    double confidence_samples{8.0};
+    // Consecutive rejected samples after which the estimate is thrown away: alpha jumped,
+    // or the estimate was wrong.
+    int max_consecutive_outliers{30};
+    std::size_t capacity{512};
+};
+
+class OffsetEstimator {
+  public:
+    explicit OffsetEstimator(OffsetEstimatorSettings s = {});
+
+    void reset();
+    void setSettings(const OffsetEstimatorSettings& s);
+
+    // The field in force from time_s on (call once per frame, after the sample of that
+    // frame). field_on=false counts as a change: the robot wanders while the field is off.
+    void noteField(double time_s, Vec2 field_direction, bool field_on);
+
+    // One velocity measurement over [start_time_s, end_time_s]. Returns whether it was used.
+    bool addSample(double start_time_s, double end_time_s, LabVec_um velocity_um_s,
+                   double heading_snr);
+
+    bool hasEstimate() const { return has_estimate_; }
+    double estimate_rad() const { return estimate_rad_; }
+    double confidence() const { return confidence_; }
+    // Time of the last big field change (or field off): samples need settle_s after it.
+    double lastFieldChange_s() const { return last_change_s_; }
+
+  private:
+    struct FieldRecord {
+        double time_s{0.0};
+        Vec2 direction{};
+        bool on{false};
+    };
+    struct Sample {
+        double time_s{0.0};
+        double angle_rad{0.0};
+        double weight{0.0};
+    };
+    void recompute(double now_s);
+    bool meanFieldDirection(double from_s, double to_s, Vec2& out) const;
+
+    OffsetEstimatorSettings s_;
+    RingBuffer<FieldRecord> fields_;
+    RingBuffer<Sample> samples_;
+    bool have_reference_{false};
+    Vec2 reference_direction_{};
+    double last_change_s_{-1e300};
+    bool has_estimate_{false};
+    double estimate_rad_{0.0};
+    double confidence_{0.0};
+    int consecutive_outliers_{0};
+};
+
+}  // namespace microsteer::control

@@ -1,0 +1,52 @@
+#pragma once
+// Mean velocity over the last N positions (the paper's estimate), or over a window in
+// seconds, with an estimate of its own noise so the heading's signal-to-noise is known.
+
+#include <cstddef>
+
+#include "microsteer/control/RingBuffer.h"
+#include "microsteer/core/Vec2.h"
+
+namespace microsteer::control {
+
+struct VelocityEstimate {
+    bool valid{false};
+    LabVec_um velocity_um_s{};
+    // Standard deviation of each velocity component, from the scatter of the per-frame
+    // steps (Brownian steps are independent, so sigma_mean = sigma_step / sqrt(n-1)).
+    double noise_um_s{0.0};
+    // |v| / noise: heading noise is about 1/snr rad.
+    double heading_snr{0.0};
+    int samples{0};
+    double start_time_s{0.0};
+    double end_time_s{0.0};
+};
+
+class VelocityEstimator {
+  public:
+    explicit VelocityEstimator(std::size_t capacity = 128);
+
+    void reset() { history_.clear(); }
+    void push(double time_s, LabVec_um position_um);
+    std::size_t size() const { return history_.size(); }
+    std::size_t capacity() const { return history_.capacity(); }
+    bool empty() const { return history_.empty(); }
+    LabVec_um latestPosition_um() const { return history_.back().position_um; }
+    double latestTime_s() const { return history_.back().time_s; }
+
+    // Mean velocity (last - first) / (t_last - t_first) over the newest n positions.
+    VelocityEstimate lastN(int n) const;
+    // Over the positions no older than window_s before the newest one.
+    VelocityEstimate window(double window_s) const;
+    // The smallest n in [n_min, n_max] whose heading SNR reaches target_snr (n_max if none).
+    VelocityEstimate adaptive(double target_snr, int n_min, int n_max) const;
+
+  private:
+    struct Sample {
+        double time_s{0.0};
+        LabVec_um position_um{};
+    };
+    RingBuffer<Sample> history_;
+};
+
+}  // namespace microsteer::control
