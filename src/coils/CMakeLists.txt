@@ -1,4 +1,23 @@
 # coils: field to currents, limits, wire protocols, transports (termios, libusb), the amplifier driver.
-# Placeholder until the first source file lands: then make it STATIC and list the sources.
-add_library(microsteer_coils INTERFACE)
-target_link_libraries(microsteer_coils INTERFACE microsteer_core PkgConfig::LIBUSB)
+# The wire codecs (protocol v1, SerialTransfer, CRCs): pure functions over bytes with no OS
+# calls, shared by the host driver (microsteer_coils) and the portable amplifier logic.
+add_library(microsteer_coils_wire STATIC
+  Crc.cpp
+  ProtocolV1.cpp
+  SerialTransferProtocol.cpp
+)
+target_link_libraries(microsteer_coils_wire PUBLIC microsteer_core)
+microsteer_target_defaults(microsteer_coils_wire)
+
+add_library(microsteer_coils STATIC
+  ActuationModel.cpp
+  CalibrationFit.cpp
+  CameraToCoilFrame.cpp
+  CurrentLimiter.cpp
+  CurrentLimits.cpp
+  FieldCommander.cpp
+  SlewRateLimiter.cpp
+)
+target_link_libraries(microsteer_coils PUBLIC microsteer_core microsteer_coils_wire PkgConfig::LIBUSB
+  nlohmann_json::nlohmann_json Eigen3::Eigen)
+microsteer_target_defaults(microsteer_coils)

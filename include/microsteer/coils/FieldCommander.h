@@ -1,0 +1,54 @@
+#pragma once
+// The loop's one call from "the field the controller wants" to "the currents to send".
+
+#include <chrono>
+
+#include "microsteer/coils/ActuationModel.h"
+#include "microsteer/coils/CameraToCoilFrame.h"
+#include "microsteer/coils/CurrentLimiter.h"
+#include "microsteer/coils/CurrentLimits.h"
+#include "microsteer/coils/SlewRateLimiter.h"
+#include "microsteer/core/Coils.h"
+
+namespace microsteer::coils {
+
+struct CommandedCurrents {
+    CoilCurrents_A currents_A{};     // within the limits, always: send these
+    FieldVector_mT achieved_lab_mT;  // what these currents produce, in the lab frame
+    double limit_scale{1.0};         // CurrentLimiter's factor on the request, in [0, 1]
+    bool limited{false};             // the current or the slew limit changed the request
+    bool slew_limited{false};        // the slew limit alone (the target comes in later steps)
+};
+
+// lab field → coil frame → minimum-norm currents → direction-preserving current limit →
+// slew limit. Holds the slew state, so there is one FieldCommander per coil system, owned by
+// the loop thread. Allocates nothing per call.
+class FieldCommander {
+  public:
+    // Throws std::invalid_argument for invalid limits (configuration time).
+    FieldCommander(ActuationModel model, const CurrentLimits& limits,
+                   CameraToCoilFrame frame = CameraToCoilFrame{});
+
+    // One call per loop iteration; dt is the measured time since the previous call. A desired
+    // field with a NaN or infinite component is treated as a stop (zero at once).
+    CommandedCurrents command(const FieldVector_mT& desired_lab_mT,
+                              std::chrono::steady_clock::duration dt);
+
+    // Zero at once, bypassing the slew limit (a stop must not wait for a ramp). The next
+    // command() ramps up from zero.
+    CoilCurrents_A zero();
+
+    const CoilCurrents_A& lastCurrents_A() const { return slew_.current_A(); }
+    const ActuationModel& model() const { return model_; }
+    const CurrentLimits& limits() const { return limits_; }
+    const CameraToCoilFrame& frame() const { return frame_; }
+
+  private:
+    ActuationModel model_;
+    CurrentLimits limits_;
+    CameraToCoilFrame frame_;
+    CurrentLimiter limiter_;
+    SlewRateLimiter slew_;
+};
+
+}  // namespace microsteer::coils
