@@ -12,34 +12,50 @@ namespace microsteer::coils::v1 {
 
 const char* toString(MessageType type) {
     switch (type) {
-        case MessageType::Hello: return "HELLO";
-        case MessageType::SetCurrents: return "SET_CURRENTS";
-        case MessageType::Arm: return "ARM";
-        case MessageType::Disarm: return "DISARM";
-        case MessageType::Heartbeat: return "HEARTBEAT";
-        case MessageType::StatusRequest: return "STATUS_REQUEST";
-        case MessageType::Ack: return "ACK";
-        case MessageType::HelloReply: return "HELLO_REPLY";
-        case MessageType::Status: return "STATUS";
-        case MessageType::Nack: return "NACK";
+        case MessageType::Hello:
+            return "HELLO";
+        case MessageType::SetCurrents:
+            return "SET_CURRENTS";
+        case MessageType::Arm:
+            return "ARM";
+        case MessageType::Disarm:
+            return "DISARM";
+        case MessageType::Heartbeat:
+            return "HEARTBEAT";
+        case MessageType::StatusRequest:
+            return "STATUS_REQUEST";
+        case MessageType::Ack:
+            return "ACK";
+        case MessageType::HelloReply:
+            return "HELLO_REPLY";
+        case MessageType::Status:
+            return "STATUS";
+        case MessageType::Nack:
+            return "NACK";
     }
     return "UNKNOWN";
 }
 
 const char* toString(NackReason reason) {
     switch (reason) {
-        case NackReason::UnknownType: return "unknown message type";
-        case NackReason::BadLength: return "bad payload length";
-        case NackReason::NotArmed: return "not armed";
-        case NackReason::OverLimit: return "current beyond the amplifier's limit";
-        case NackReason::Faulted: return "a fault is latched";
+        case NackReason::UnknownType:
+            return "unknown message type";
+        case NackReason::BadLength:
+            return "bad payload length";
+        case NackReason::NotArmed:
+            return "not armed";
+        case NackReason::OverLimit:
+            return "current beyond the amplifier's limit";
+        case NackReason::Faulted:
+            return "a fault is latched";
     }
     return "unknown reason";
 }
 
 bool appendFrame(std::vector<std::uint8_t>& out, std::uint16_t sequence, MessageType type,
                  std::span<const std::uint8_t> payload) {
-    if (payload.size() > kMaxPayload) return false;
+    if (payload.size() > kMaxPayload)
+        return false;
     const std::size_t start = out.size();
     out.push_back(kSync0);
     out.push_back(kSync1);
@@ -62,14 +78,17 @@ std::vector<std::uint8_t> encodeFrame(std::uint16_t sequence, MessageType type,
 }
 
 std::int32_t toMilliamps(double current_A) {
-    if (!std::isfinite(current_A)) return 0;  // never put NaN on a coil
+    if (!std::isfinite(current_A))
+        return 0;  // never put NaN on a coil
     const double mA = std::round(current_A * 1000.0);
     constexpr double lo = std::numeric_limits<std::int32_t>::min();
     constexpr double hi = std::numeric_limits<std::int32_t>::max();
     return static_cast<std::int32_t>(std::clamp(mA, lo, hi));
 }
 
-double fromMilliamps(std::int32_t current_mA) { return static_cast<double>(current_mA) / 1000.0; }
+double fromMilliamps(std::int32_t current_mA) {
+    return static_cast<double>(current_mA) / 1000.0;
+}
 
 std::vector<std::uint8_t> encodeHelloInfo(const HelloInfo& info) {
     std::vector<std::uint8_t> out;
@@ -83,13 +102,15 @@ std::vector<std::uint8_t> encodeHelloInfo(const HelloInfo& info) {
     out.push_back(info.version_minor);
     out.push_back(info.version_patch);
     out.push_back(info.coil_count);
-    for (const std::int32_t mA : info.max_current_mA) le::putI32(out, mA);
+    for (const std::int32_t mA : info.max_current_mA)
+        le::putI32(out, mA);
     le::putU16(out, info.watchdog_ms);
     return out;
 }
 
 std::optional<HelloInfo> decodeHelloInfo(std::span<const std::uint8_t> payload) {
-    if (payload.size() != kHelloInfoSize) return std::nullopt;
+    if (payload.size() != kHelloInfoSize)
+        return std::nullopt;
     HelloInfo info;
     for (std::size_t i = 0; i < 16 && payload[i] != 0; ++i) {
         const char c = static_cast<char>(payload[i]);
@@ -99,7 +120,8 @@ std::optional<HelloInfo> decodeHelloInfo(std::span<const std::uint8_t> payload) 
     info.version_minor = payload[17];
     info.version_patch = payload[18];
     info.coil_count = payload[19];
-    for (std::size_t i = 0; i < kCoilCount; ++i) info.max_current_mA[i] = le::getI32(payload, 20 + 4 * i);
+    for (std::size_t i = 0; i < kCoilCount; ++i)
+        info.max_current_mA[i] = le::getI32(payload, 20 + 4 * i);
     info.watchdog_ms = le::getU16(payload, 44);
     return info;
 }
@@ -107,21 +129,25 @@ std::optional<HelloInfo> decodeHelloInfo(std::span<const std::uint8_t> payload) 
 std::vector<std::uint8_t> encodeCurrents(const Milliamps6& currents_mA) {
     std::vector<std::uint8_t> out;
     out.reserve(4 * kCoilCount);
-    for (const std::int32_t mA : currents_mA) le::putI32(out, mA);
+    for (const std::int32_t mA : currents_mA)
+        le::putI32(out, mA);
     return out;
 }
 
 std::optional<Milliamps6> decodeCurrents(std::span<const std::uint8_t> payload) {
-    if (payload.size() != 4 * kCoilCount) return std::nullopt;
+    if (payload.size() != 4 * kCoilCount)
+        return std::nullopt;
     Milliamps6 mA{};
-    for (std::size_t i = 0; i < kCoilCount; ++i) mA[i] = le::getI32(payload, 4 * i);
+    for (std::size_t i = 0; i < kCoilCount; ++i)
+        mA[i] = le::getI32(payload, 4 * i);
     return mA;
 }
 
 std::vector<std::uint8_t> encodeStatusInfo(const StatusInfo& info) {
     std::vector<std::uint8_t> out;
     out.reserve(kStatusInfoSize);
-    for (const std::int32_t mA : info.measured_mA) le::putI32(out, mA);
+    for (const std::int32_t mA : info.measured_mA)
+        le::putI32(out, mA);
     le::putU16(out, static_cast<std::uint16_t>(info.temperature_cC));
     le::putU32(out, info.fault_flags);
     le::putU16(out, info.last_applied_sequence);
@@ -130,9 +156,11 @@ std::vector<std::uint8_t> encodeStatusInfo(const StatusInfo& info) {
 }
 
 std::optional<StatusInfo> decodeStatusInfo(std::span<const std::uint8_t> payload) {
-    if (payload.size() != kStatusInfoSize || payload[32] > 1) return std::nullopt;
+    if (payload.size() != kStatusInfoSize || payload[32] > 1)
+        return std::nullopt;
     StatusInfo info;
-    for (std::size_t i = 0; i < kCoilCount; ++i) info.measured_mA[i] = le::getI32(payload, 4 * i);
+    for (std::size_t i = 0; i < kCoilCount; ++i)
+        info.measured_mA[i] = le::getI32(payload, 4 * i);
     info.temperature_cC = static_cast<std::int16_t>(le::getU16(payload, 24));
     info.fault_flags = le::getU32(payload, 26);
     info.last_applied_sequence = le::getU16(payload, 30);
@@ -148,7 +176,8 @@ std::vector<std::uint8_t> encodeAck(const AckInfo& info) {
 }
 
 std::optional<AckInfo> decodeAck(std::span<const std::uint8_t> payload) {
-    if (payload.size() != 3) return std::nullopt;
+    if (payload.size() != 3)
+        return std::nullopt;
     return AckInfo{le::getU16(payload, 0), static_cast<MessageType>(payload[2])};
 }
 
@@ -161,7 +190,8 @@ std::vector<std::uint8_t> encodeNack(const NackInfo& info) {
 }
 
 std::optional<NackInfo> decodeNack(std::span<const std::uint8_t> payload) {
-    if (payload.size() != 4) return std::nullopt;
+    if (payload.size() != 4)
+        return std::nullopt;
     return NackInfo{le::getU16(payload, 0), static_cast<MessageType>(payload[2]),
                     static_cast<NackReason>(payload[3])};
 }
@@ -184,7 +214,8 @@ void Decoder::drop(std::size_t count) {
 }
 
 void Decoder::dropGarbage() {
-    if (!in_garbage_) ++stats_.garbage_runs;
+    if (!in_garbage_)
+        ++stats_.garbage_runs;
     in_garbage_ = true;
     ++stats_.discarded_bytes;
     drop(1);
@@ -198,12 +229,14 @@ void Decoder::process(std::vector<Frame>& out) {
             dropGarbage();
             continue;
         }
-        if (size_ < 2) return;
+        if (size_ < 2)
+            return;
         if (buffer_[1] != kSync1) {
             dropGarbage();
             continue;
         }
-        if (size_ < kHeaderSize) return;
+        if (size_ < kHeaderSize)
+            return;
         const std::uint8_t length = buffer_[6];
         if (buffer_[2] != kVersion || length > kMaxPayload) {
             ++stats_.header_errors;
@@ -213,7 +246,8 @@ void Decoder::process(std::vector<Frame>& out) {
             continue;
         }
         const std::size_t total = kHeaderSize + length + kCrcSize;
-        if (size_ < total) return;
+        if (size_ < total)
+            return;
         const std::span<const std::uint8_t> all(buffer_.data(), total);
         const std::uint16_t received = le::getU16(all, kHeaderSize + length);
         if (crc16CcittFalse(all.subspan(2, kHeaderSize - 2 + length)) != received) {

@@ -13,18 +13,21 @@ namespace microsteer::coils::serialtransfer {
 namespace {
 
 constexpr std::array<const char*, kFieldCount> kFieldNames{
-    "amplitude", "bx",    "by",    "bz",    "alpha", "gamma", "f",     "psi",   "gradient",
+    "amplitude",   "bx",         "by",    "bz",    "alpha", "gamma", "f",     "psi",   "gradient",
     "equal_field", "f_acoustic", "coil1", "coil2", "coil3", "coil4", "coil5", "coil6", "zero"};
 
 std::string lower(std::string_view s) {
     std::string out(s);
-    for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    for (char& c : out)
+        c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
     return out;
 }
 
 std::string_view trim(std::string_view s) {
-    while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front()))) s.remove_prefix(1);
-    while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.remove_suffix(1);
+    while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front())))
+        s.remove_prefix(1);
+    while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back())))
+        s.remove_suffix(1);
     return s;
 }
 
@@ -32,7 +35,8 @@ std::string_view trim(std::string_view s) {
 
 bool appendPacket(std::vector<std::uint8_t>& out, std::uint8_t id,
                   std::span<const std::uint8_t> payload) {
-    if (payload.empty() || payload.size() > kMaxPayload) return false;
+    if (payload.empty() || payload.size() > kMaxPayload)
+        return false;
     std::vector<std::uint8_t> stuffed(payload.begin(), payload.end());
     std::uint8_t overhead = 0xFF;
     for (std::size_t i = 0; i < stuffed.size(); ++i) {
@@ -45,7 +49,8 @@ bool appendPacket(std::vector<std::uint8_t>& out, std::uint8_t id,
     std::size_t next = 0;
     bool have_next = false;
     for (std::size_t i = stuffed.size(); i-- > 0;) {
-        if (stuffed[i] != kStartByte) continue;
+        if (stuffed[i] != kStartByte)
+            continue;
         stuffed[i] = have_next ? static_cast<std::uint8_t>(next - i) : std::uint8_t{0};
         next = i;
         have_next = true;
@@ -104,7 +109,8 @@ Result<Layout> Layout::parse(std::string_view text) {
 std::string Layout::describe() const {
     std::string out;
     for (const Field f : fields) {
-        if (!out.empty()) out += ',';
+        if (!out.empty())
+            out += ',';
         out += toString(f);
     }
     return out;
@@ -130,28 +136,34 @@ std::vector<std::uint8_t> encodeCommandPayload(const Layout& layout, const Field
 
 std::optional<FieldValues> decodeCommandPayload(const Layout& layout,
                                                 std::span<const std::uint8_t> payload) {
-    if (payload.size() != 4 * layout.fields.size()) return std::nullopt;
+    if (payload.size() != 4 * layout.fields.size())
+        return std::nullopt;
     FieldValues v{};
     for (std::size_t i = 0; i < layout.fields.size(); ++i) {
         const float x = le::getF32(payload, 4 * i);
-        if (!std::isfinite(x)) return std::nullopt;
-        if (layout.fields[i] != Field::Zero) v[static_cast<std::size_t>(layout.fields[i])] = x;
+        if (!std::isfinite(x))
+            return std::nullopt;
+        if (layout.fields[i] != Field::Zero)
+            v[static_cast<std::size_t>(layout.fields[i])] = x;
     }
     return v;
 }
 
 std::vector<std::uint8_t> encodeMeasured(const CoilCurrents_A& measured_A) {
     std::vector<std::uint8_t> out;
-    for (const double a : measured_A) le::putF32(out, static_cast<float>(a));
+    for (const double a : measured_A)
+        le::putF32(out, static_cast<float>(a));
     return out;
 }
 
 std::optional<CoilCurrents_A> decodeMeasured(std::span<const std::uint8_t> payload) {
-    if (payload.size() != kMeasuredPayloadSize) return std::nullopt;
+    if (payload.size() != kMeasuredPayloadSize)
+        return std::nullopt;
     CoilCurrents_A a{};
     for (std::size_t i = 0; i < kCoilCount; ++i) {
         const float x = le::getF32(payload, 4 * i);
-        if (!std::isfinite(x)) return std::nullopt;
+        if (!std::isfinite(x))
+            return std::nullopt;
         a[i] = x;
     }
     return a;
@@ -184,20 +196,23 @@ void Decoder::dropAfterError(std::uint64_t& counter) {
 void Decoder::process(std::vector<Packet>& out) {
     while (size_ > 0) {
         if (buffer_[0] != kStartByte) {
-            if (!in_garbage_) ++stats_.garbage_runs;
+            if (!in_garbage_)
+                ++stats_.garbage_runs;
             in_garbage_ = true;
             ++stats_.discarded_bytes;
             drop(1);
             continue;
         }
-        if (size_ < kPreambleSize) return;
+        if (size_ < kPreambleSize)
+            return;
         const std::size_t length = buffer_[3];
         if (length == 0 || length > kMaxPayload) {
             dropAfterError(stats_.length_errors);
             continue;
         }
         const std::size_t total = kPreambleSize + length + kPostambleSize;
-        if (size_ < total) return;
+        if (size_ < total)
+            return;
         const std::span<const std::uint8_t> stuffed(buffer_.data() + kPreambleSize, length);
         if (crc8Poly9B(stuffed) != buffer_[kPreambleSize + length]) {
             dropAfterError(stats_.crc_errors);
@@ -220,7 +235,8 @@ void Decoder::process(std::vector<Packet>& out) {
                 }
                 const std::uint8_t delta = payload[index];
                 payload[index] = kStartByte;
-                if (delta == 0) break;
+                if (delta == 0)
+                    break;
                 index += delta;
             }
         }

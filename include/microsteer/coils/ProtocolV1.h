@@ -70,7 +70,7 @@ double fromMilliamps(std::int32_t current_mA);
 
 using Milliamps6 = std::array<std::int32_t, kCoilCount>;
 
-struct HelloInfo {  // 46 bytes
+struct HelloInfo {              // 46 bytes
     std::string firmware_name;  // at most 16 ASCII bytes, NUL-padded on the wire
     std::uint8_t version_major{0};
     std::uint8_t version_minor{0};
@@ -124,12 +124,12 @@ struct DecoderStats {
 // and after any error it drops one byte and looks for the next sync word inside what it
 // already holds, so a frame right after a corrupt one is still found.
 class Decoder {
-public:
+  public:
     void feed(std::span<const std::uint8_t> bytes, std::vector<Frame>& out);
     const DecoderStats& stats() const { return stats_; }
     void reset();
 
-private:
+  private:
     void process(std::vector<Frame>& out);
     void drop(std::size_t count);
     void dropGarbage();

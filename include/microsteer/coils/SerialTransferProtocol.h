@@ -45,8 +45,23 @@ std::vector<std::uint8_t> encodePacket(std::uint8_t id, std::span<const std::uin
 
 // The values a command packet can carry, in the firmware's vocabulary.
 enum class Field : std::uint8_t {
-    Amplitude, Bx, By, Bz, Alpha, Gamma, Frequency, Psi, Gradient, EqualField, FAcoustic,
-    Coil1, Coil2, Coil3, Coil4, Coil5, Coil6,
+    Amplitude,
+    Bx,
+    By,
+    Bz,
+    Alpha,
+    Gamma,
+    Frequency,
+    Psi,
+    Gradient,
+    EqualField,
+    FAcoustic,
+    Coil1,
+    Coil2,
+    Coil3,
+    Coil4,
+    Coil5,
+    Coil6,
     Zero,  // a slot the host always sends as 0.0f
 };
 inline constexpr std::size_t kFieldCount = 18;
@@ -93,12 +108,12 @@ struct DecoderStats {
 
 // Incremental, never trusts the input; same resynchronisation rule as protocol v1's decoder.
 class Decoder {
-public:
+  public:
     void feed(std::span<const std::uint8_t> bytes, std::vector<Packet>& out);
     const DecoderStats& stats() const { return stats_; }
     void reset();
 
-private:
+  private:
     void process(std::vector<Packet>& out);
     void drop(std::size_t count);
     void dropAfterError(std::uint64_t& counter);

@@ -1,0 +1,154 @@
+#include <gtest/gtest.h>
+
+#include <random>
+#include <vector>
+
+#include "microsteer/coils/ProtocolV1.h"
+
+namespace {
+
+using namespace microsteer::coils::v1;
+using Bytes = std::vector<std::uint8_t>;
+
+// Worked out by hand (struct.pack + binascii.crc_hqx in Python), not with the encoder:
+// SET_CURRENTS, seq 7, currents {1000, -500, 250, 0, 0, -1} mA; CRC 0x7E42 sent as 42 7E.
+const Bytes kGoldenSetCurrents{0xA5, 0x5A, 0x01, 0x07, 0x00, 0x02, 0x18, 0xE8, 0x03, 0x00, 0x00,
+                               0x0C, 0xFE, 0xFF, 0xFF, 0xFA, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00,
+                               0x00, 0x00, 0x00, 0x00, 0x00, 0xFF, 0xFF, 0xFF, 0xFF, 0x42, 0x7E};
+// HEARTBEAT, seq 0x1234, empty payload, CRC 0x8FB3.
+const Bytes kGoldenHeartbeat{0xA5, 0x5A, 0x01, 0x34, 0x12, 0x05, 0x00, 0xB3, 0x8F};
+
+TEST(ProtocolV1, EncodesSetCurrentsToTheGoldenBytes) {
+    const Bytes payload = encodeCurrents({1000, -500, 250, 0, 0, -1});
+    EXPECT_EQ(encodeFrame(7, MessageType::SetCurrents, payload), kGoldenSetCurrents);
+}
+
+TEST(ProtocolV1, EncodesHeartbeatToTheGoldenBytes) {
+    EXPECT_EQ(encodeFrame(0x1234, MessageType::Heartbeat), kGoldenHeartbeat);
+}
+
+TEST(ProtocolV1, DecodesTheGoldenFrame) {
+    Decoder d;
+    std::vector<Frame> frames;
+    d.feed(kGoldenSetCurrents, frames);
+    ASSERT_EQ(frames.size(), 1u);
+    EXPECT_EQ(frames[0].sequence, 7);
+    EXPECT_EQ(frames[0].type, MessageType::SetCurrents);
+    const auto mA = decodeCurrents(frames[0].payload);
+    ASSERT_TRUE(mA.has_value());
+    EXPECT_EQ(*mA, (Milliamps6{1000, -500, 250, 0, 0, -1}));
+    EXPECT_EQ(d.stats().errors(), 0u);
+}
+
+TEST(ProtocolV1, MilliampConversionRoundsAndRefusesNaN) {
+    EXPECT_EQ(toMilliamps(1.2345), 1235);  // nearest
+    EXPECT_EQ(toMilliamps(-0.0004), 0);
+    EXPECT_EQ(toMilliamps(std::nan("")), 0);
+    EXPECT_EQ(toMilliamps(1e12), 2147483647);  // saturates, never wraps
+}
+
+TEST(ProtocolV1, TypedPayloadsRoundTrip) {
+    HelloInfo h{"microsteer-amp", 1, 2, 3, 6, {5000, 5000, 5000, 5000, 4000, 4000}, 200};
+    const auto h2 = decodeHelloInfo(encodeHelloInfo(h));
+    ASSERT_TRUE(h2);
+    EXPECT_EQ(h2->firmware_name, "microsteer-amp");
+    EXPECT_EQ(h2->max_current_mA, h.max_current_mA);
+    EXPECT_EQ(h2->watchdog_ms, 200);
+    StatusInfo s{{1, -2, 3, -4, 5, -6}, -1234, 0x9, 0xBEEF, true};
+    const auto s2 = decodeStatusInfo(encodeStatusInfo(s));
+    ASSERT_TRUE(s2);
+    EXPECT_EQ(s2->measured_mA, s.measured_mA);
+    EXPECT_EQ(s2->temperature_cC, -1234);
+    EXPECT_EQ(s2->fault_flags, 0x9u);
+    EXPECT_EQ(s2->last_applied_sequence, 0xBEEF);
+    EXPECT_TRUE(s2->armed);
+    const auto n = decodeNack(encodeNack({5, MessageType::Arm, NackReason::Faulted}));
+    ASSERT_TRUE(n);
+    EXPECT_EQ(n->reason, NackReason::Faulted);
+    EXPECT_FALSE(decodeStatusInfo(Bytes(32, 0)));  // wrong length is refused
+}
+
+TEST(ProtocolV1, RefusesAnOversizedPayloadAtEncode) {
+    Bytes out;
+    EXPECT_FALSE(appendFrame(out, 1, MessageType::Status, Bytes(kMaxPayload + 1, 0)));
+    EXPECT_TRUE(out.empty());
+}
+
+TEST(ProtocolV1, ByteByByteFeedingFindsTheFrame) {
+    Decoder d;
+    std::vector<Frame> frames;
+    for (const std::uint8_t b : kGoldenSetCurrents)
+        d.feed(std::span(&b, 1), frames);
+    EXPECT_EQ(frames.size(), 1u);
+}
+
+TEST(ProtocolV1, CorruptByteIsCountedAndTheNextFrameIsFound) {
+    Bytes stream = kGoldenSetCurrents;
+    stream[10] ^= 0x40;  // corrupt the payload
+    stream.insert(stream.end(), kGoldenHeartbeat.begin(), kGoldenHeartbeat.end());
+    Decoder d;
+    std::vector<Frame> frames;
+    d.feed(stream, frames);
+    ASSERT_EQ(frames.size(), 1u);
+    EXPECT_EQ(frames[0].type, MessageType::Heartbeat);
+    EXPECT_EQ(d.stats().crc_errors, 1u);
+}
+
+TEST(ProtocolV1, CutFrameFollowedByGoodFramesResynchronises) {
+    Bytes stream(kGoldenSetCurrents.begin(), kGoldenSetCurrents.begin() + 12);  // cut
+    for (int i = 0; i < 4; ++i) {
+        stream.insert(stream.end(), kGoldenHeartbeat.begin(), kGoldenHeartbeat.end());
+    }
+    Decoder d;
+    std::vector<Frame> frames;
+    d.feed(stream, frames);
+    // The cut frame claims 24 payload bytes and swallows the first heartbeats; once its CRC
+    // fails the decoder rescans what it holds, so at most the swallowed ones are lost.
+    EXPECT_GE(frames.size(), 2u);
+    EXPECT_GE(d.stats().errors(), 1u);
+}
+
+TEST(ProtocolV1, OversizedLengthAndWrongVersionAreHeaderErrors) {
+    Bytes bad{0xA5, 0x5A, 0x01, 0x00, 0x00, 0x02, 0xFF};  // length 255 > 64
+    Bytes badVersion{0xA5, 0x5A, 0x02, 0x00, 0x00, 0x02, 0x00, 0x00, 0x00};
+    Decoder d;
+    std::vector<Frame> frames;
+    d.feed(bad, frames);
+    d.feed(badVersion, frames);
+    d.feed(kGoldenHeartbeat, frames);
+    ASSERT_EQ(frames.size(), 1u);
+    EXPECT_EQ(d.stats().header_errors, 2u);
+}
+
+TEST(ProtocolV1, RandomBytesNeverCrashAndGoodFramesStillDecode) {
+    std::mt19937 rng(12345);
+    std::uniform_int_distribution<int> byte(0, 255);
+    Decoder d;
+    std::vector<Frame> frames;
+    std::size_t good_sent = 0;
+    for (int round = 0; round < 2000; ++round) {
+        Bytes noise(static_cast<std::size_t>(byte(rng) % 40));
+        for (auto& b : noise)
+            b = static_cast<std::uint8_t>(byte(rng));
+        // Sprinkle sync words into the noise so the header paths are exercised too.
+        if (!noise.empty() && round % 3 == 0)
+            noise[0] = kSync0;
+        if (noise.size() > 1 && round % 3 == 0)
+            noise[1] = kSync1;
+        d.feed(noise, frames);
+        // Enough filler to flush any false frame the noise may have started (max frame size).
+        const Bytes filler(kMaxFrameSize, 0x00);
+        d.feed(filler, frames);
+        d.feed(kGoldenHeartbeat, frames);
+        ++good_sent;
+    }
+    std::size_t heartbeats = 0;
+    for (const Frame& f : frames)
+        heartbeats += f.type == MessageType::Heartbeat ? 1 : 0;
+    // Random bytes pass a CRC-16 with probability ~1/65536 per candidate, so essentially every
+    // heartbeat must survive, and the noise must show up as counted errors.
+    EXPECT_EQ(heartbeats, good_sent);
+    EXPECT_GT(d.stats().errors(), 1000u);
+}
+
+}  // namespace
