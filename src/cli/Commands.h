@@ -12,5 +12,6 @@ namespace microsteer::cli {
 using CommandArgs = std::vector<std::string>;
 
 // (one line per command, added with the command's file)
+int calibrateCoilsCommand(const CommandArgs& args, std::ostream& out, std::ostream& err);
 
 }  // namespace microsteer::cli

@@ -19,7 +19,9 @@ struct Command {
 };
 
 // Add a line here for every command of Commands.h.
-constexpr std::array<Command, 0> kCommands{{
+constexpr std::array<Command, 1> kCommands{{
+    {"calibrate-coils", "fit the coil actuation matrix from Hall-probe measurements (CSV -> JSON)",
+     microsteer::cli::calibrateCoilsCommand},
 }};
 
 void printUsage(std::ostream& out) {
