@@ -1,0 +1,81 @@
+#include "microsteer/control/AdaptiveController.h"
+
+#include <algorithm>
+
+namespace microsteer::control {
+namespace {
+
+OffsetEstimatorSettings offsetSettings(const ControllerSettings& s) {
+    OffsetEstimatorSettings o;
+    o.window_s = s.offset_window_s;
+    o.settle_s = s.field_settle_s;
+    o.field_change_threshold_rad = s.field_change_threshold_rad;
+    o.outlier_threshold_rad = s.outlier_threshold_rad;
+    o.min_speed_um_s = s.min_speed_um_s;
+    o.min_sample_snr = s.min_sample_snr;
+    return o;
+}
+
+// Room for the longest velocity window at up to ~120 fps.
+constexpr std::size_t kPositionCapacity = 256;
+
+}  // namespace
+
+AdaptiveController::AdaptiveController(const ControllerSettings& s)
+    : s_(s), positions_(kPositionCapacity), offset_(offsetSettings(s)) {}
+
+void AdaptiveController::reset() {
+    positions_.reset();
+    offset_.reset();
+    velocity_ = {};
+}
+
+void AdaptiveController::setSettings(const ControllerSettings& s) {
+    s_ = s;
+    offset_.setSettings(offsetSettings(s));
+}
+
+void AdaptiveController::observe(double time_s, LabVec_um position_um) {
+    positions_.push(time_s, position_um);
+    const int n_max = std::min<int>(s_.adaptive_n_max, static_cast<int>(positions_.capacity()));
+    velocity_ = s_.adaptive_n ? positions_.adaptive(s_.target_heading_snr, s_.adaptive_n_min, n_max)
+                              : positions_.window(s_.velocity_window_s);
+    if (velocity_.valid) {
+        offset_.addSample(velocity_.start_time_s, velocity_.end_time_s, velocity_.velocity_um_s,
+                          velocity_.heading_snr);
+    }
+}
+
+LabVec_um AdaptiveController::predictedPosition_um() const {
+    if (positions_.empty()) {
+        return {};
+    }
+    const LabVec_um p = positions_.latestPosition_um();
+    if (!velocity_.valid) {
+        return p;
+    }
+    return p + velocity_.velocity_um_s * s_.expected_latency_s;
+}
+
+Vec2 AdaptiveController::fieldDirectionToward(LabVec_um aim_um) const {
+    const LabVec_um d = aim_um - predictedPosition_um();
+    if (d.squaredNorm() <= 0.0) {
+        return {1.0, 0.0};
+    }
+    const double offset = offset_.hasEstimate() ? offset_.estimate_rad() : 0.0;
+    const LabVec_um b = d.normalized().rotated(offset);
+    return {b.x, b.y};
+}
+
+void AdaptiveController::noteField(double time_s, Vec2 direction, bool on) {
+    offset_.noteField(time_s, direction, on);
+}
+
+void AdaptiveController::trackLost(double time_s) {
+    positions_.reset();
+    velocity_ = {};
+    // The robot wandered unobserved: treat it like a field change.
+    offset_.noteField(time_s, {}, false);
+}
+
+}  // namespace microsteer::control

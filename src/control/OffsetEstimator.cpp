@@ -1,0 +1,137 @@
+#include "microsteer/control/OffsetEstimator.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "microsteer/core/Angles.h"
+
+namespace microsteer::control {
+
+OffsetEstimator::OffsetEstimator(OffsetEstimatorSettings s)
+    : s_(s), fields_(s.capacity), samples_(s.capacity) {}
+
+void OffsetEstimator::reset() {
+    fields_.clear();
+    samples_.clear();
+    have_reference_ = false;
+    last_change_s_ = -1e300;
+    has_estimate_ = false;
+    estimate_rad_ = 0.0;
+    confidence_ = 0.0;
+    consecutive_outliers_ = 0;
+}
+
+void OffsetEstimator::setSettings(const OffsetEstimatorSettings& s) {
+    // Capacity is fixed at construction: the buffers never reallocate.
+    const std::size_t capacity = s_.capacity;
+    s_ = s;
+    s_.capacity = capacity;
+}
+
+void OffsetEstimator::noteField(double time_s, Vec2 field_direction, bool field_on) {
+    fields_.push({time_s, field_direction, field_on});
+    if (!field_on) {
+        have_reference_ = false;
+        last_change_s_ = time_s;
+        return;
+    }
+    if (!have_reference_) {
+        have_reference_ = true;
+        reference_direction_ = field_direction;
+        last_change_s_ = time_s;
+        return;
+    }
+    const double change = std::atan2(reference_direction_.cross(field_direction),
+                                     reference_direction_.dot(field_direction));
+    if (std::abs(change) > s_.field_change_threshold_rad) {
+        reference_direction_ = field_direction;
+        last_change_s_ = time_s;
+    }
+}
+
+bool OffsetEstimator::meanFieldDirection(double from_s, double to_s, Vec2& out) const {
+    // The motion over [from, to] answers to the fields set before each instant: include the
+    // record in force at `from` (the newest one at or before it) and all set inside.
+    Vec2 sum{};
+    bool any = false;
+    for (std::size_t i = fields_.size(); i-- > 0;) {
+        const FieldRecord& r = fields_[i];
+        if (r.time_s >= to_s) {
+            continue;
+        }
+        if (!r.on) {
+            return false;
+        }
+        sum += r.direction;
+        any = true;
+        if (r.time_s <= from_s) {
+            break;
+        }
+    }
+    if (!any || sum.squaredNorm() <= 0.0) {
+        return false;
+    }
+    out = sum.normalized();
+    return true;
+}
+
+bool OffsetEstimator::addSample(double start_time_s, double end_time_s, LabVec_um velocity_um_s,
+                                double heading_snr) {
+    const double speed = velocity_um_s.norm();
+    if (speed < s_.min_speed_um_s || heading_snr < s_.min_sample_snr) {
+        return false;
+    }
+    if (start_time_s < last_change_s_ + s_.settle_s) {
+        return false;
+    }
+    Vec2 field{};
+    if (!meanFieldDirection(start_time_s, end_time_s, field)) {
+        return false;
+    }
+    const double angle = wrapAngle_rad(field.angle_rad() - velocity_um_s.angle_rad());
+    if (has_estimate_ && confidence_ > 0.5 &&
+        std::abs(wrapAngle_rad(angle - estimate_rad_)) > s_.outlier_threshold_rad) {
+        if (++consecutive_outliers_ > s_.max_consecutive_outliers) {
+            // Persistent disagreement: the offset changed (or the estimate was wrong).
+            // Start again from the evidence of now.
+            samples_.clear();
+            has_estimate_ = false;
+            confidence_ = 0.0;
+            consecutive_outliers_ = 0;
+        }
+        return false;
+    }
+    consecutive_outliers_ = 0;
+    samples_.push({end_time_s, angle, speed});
+    recompute(end_time_s);
+    return true;
+}
+
+void OffsetEstimator::recompute(double now_s) {
+    double c = 0.0;
+    double s = 0.0;
+    double w = 0.0;
+    int n = 0;
+    for (std::size_t i = samples_.size(); i-- > 0;) {
+        const Sample& x = samples_[i];
+        if (now_s - x.time_s > s_.window_s) {
+            break;
+        }
+        c += x.weight * std::cos(x.angle_rad);
+        s += x.weight * std::sin(x.angle_rad);
+        w += x.weight;
+        ++n;
+    }
+    if (n == 0 || w <= 0.0) {
+        // Keep the last estimate (alpha does not change because we stopped looking) but
+        // say we are unsure.
+        confidence_ *= 0.5;
+        return;
+    }
+    has_estimate_ = true;
+    estimate_rad_ = std::atan2(s, c);
+    const double resultant = std::hypot(c, s) / w;
+    confidence_ = resultant * (1.0 - std::exp(-static_cast<double>(n) / s_.confidence_samples));
+}
+
+}  // namespace microsteer::control

@@ -1,0 +1,216 @@
+#include "microsteer/control/SteeringController.h"
+
+#include <algorithm>
+#include <utility>
+
+#include "microsteer/control/PathTools.h"
+
+namespace microsteer::control {
+namespace {
+
+// Nodes reserved up front so that setting a planned path never allocates in the loop:
+// 4096 nodes at 8 µm spacing is a 33 mm path, far more than a field of view.
+constexpr std::size_t kMaxNodes = 4096;
+
+PlannerSettings plannerSettings(const ControllerSettings& s) {
+    PlannerSettings p;
+    p.cell_um = s.planner_cell_um;
+    p.border_um = s.planner_border_um;
+    return p;
+}
+
+}  // namespace
+
+SteeringController::SteeringController(ControllerSettings s)
+    : s_(s), paper_(s.paper_window_n), adaptive_(s), planner_(plannerSettings(s)) {
+    follower_.reserve(kMaxNodes);
+    planned_.reserve(kMaxNodes);
+    scratch_.reserve(kMaxNodes);
+}
+
+void SteeringController::setGoal(Goal g) {
+    paper_.reset();
+    planned_.clear();
+    following_plan_ = false;
+    plan_pending_ = false;
+    last_plan_time_s_ = -1e300;
+    if (!g.path_um.empty()) {
+        const std::vector<LabVec_um> nodes =
+            preparePath(g.path_um, s_.node_spacing_um, s_.path_smoothing_um);
+        follower_.reserve(nodes.size());
+        follower_.setPath(nodes);
+        has_goal_ = true;
+        goal_is_path_ = true;
+        target_um_ = nodes.back();
+        phase_ = ControlPhase::FollowingPath;
+        return;
+    }
+    follower_.clear();
+    if (!g.target_um) {
+        clearGoal();
+        return;
+    }
+    has_goal_ = true;
+    goal_is_path_ = false;
+    target_um_ = *g.target_um;
+    phase_ = ControlPhase::Approaching;
+    plan_pending_ = s_.planner_enabled;
+}
+
+void SteeringController::clearGoal() {
+    has_goal_ = false;
+    goal_is_path_ = false;
+    follower_.clear();
+    planned_.clear();
+    following_plan_ = false;
+    plan_pending_ = false;
+    phase_ = ControlPhase::Idle;
+}
+
+void SteeringController::setSettings(ControllerSettings s) {
+    const bool window_changed = s.paper_window_n != s_.paper_window_n;
+    const bool planner_changed =
+        s.planner_cell_um != s_.planner_cell_um || s.planner_border_um != s_.planner_border_um;
+    s_ = s;
+    adaptive_.setSettings(s_);
+    if (window_changed) {
+        paper_.setWindow(s_.paper_window_n);
+    }
+    if (planner_changed) {
+        planner_ = PathPlanner(plannerSettings(s_));
+    }
+}
+
+void SteeringController::reset() {
+    clearGoal();
+    paper_.reset();
+    adaptive_.reset();
+    had_valid_ = false;
+    last_valid_time_s_ = -1e300;
+}
+
+double SteeringController::clearance_um(double obstacle_radius_um) const {
+    return obstacle_radius_um + s_.robot_radius_um + s_.obstacle_margin_um;
+}
+
+void SteeringController::planFrom(LabVec_um start_um, std::span<const LabVec_um> obstacles,
+                                  double radius_um, double time_s) {
+    planner_.plan(start_um, target_um_, obstacles, clearance_um(radius_um), planned_);
+    plan_pending_ = false;
+    last_plan_time_s_ = time_s;
+    if (planned_.size() <= 2) {
+        // Straight line: steer at the target itself.
+        following_plan_ = false;
+        follower_.clear();
+        return;
+    }
+    resamplePathInto(planned_, s_.node_spacing_um, scratch_);
+    follower_.setPath(scratch_);
+    following_plan_ = true;
+}
+
+ControlOutput SteeringController::idleOutput(ControlPhase phase) const {
+    ControlOutput out;
+    out.phase = phase;
+    out.field_on = false;
+    if (s_.mode == ControllerMode::Adaptive) {
+        out.offset_estimate_rad = adaptive_.offset().estimate_rad();
+        out.offset_confidence = adaptive_.offset().confidence();
+    } else {
+        out.offset_estimate_rad = paper_.offset_rad();
+        out.offset_confidence = paper_.hasMeasurement() ? 1.0 : 0.0;
+    }
+    out.velocity_um_s = adaptive_.velocity().velocity_um_s;
+    out.heading_snr = adaptive_.velocity().heading_snr;
+    out.window_n = adaptive_.velocity().samples;
+    out.node_count = static_cast<int>(follower_.nodes().size());
+    out.node_index = follower_.nodeIndex();
+    out.aim_point_um = target_um_;
+    return out;
+}
+
+ControlOutput SteeringController::update(const ControlInput& in) {
+    if (!in.robot_valid) {
+        adaptive_.noteField(in.time_s, {}, false);
+        return idleOutput(has_goal_ ? phase_ : ControlPhase::Idle);
+    }
+    if (had_valid_ && in.time_s - last_valid_time_s_ > s_.max_track_gap_s) {
+        adaptive_.trackLost(in.time_s);
+    }
+    had_valid_ = true;
+    last_valid_time_s_ = in.time_s;
+    adaptive_.observe(in.time_s, in.robot_position_um);
+
+    if (!has_goal_ || phase_ == ControlPhase::Done) {
+        adaptive_.noteField(in.time_s, {}, false);
+        ControlOutput out = idleOutput(has_goal_ ? phase_ : ControlPhase::Idle);
+        out.distance_to_goal_um = has_goal_ ? (target_um_ - in.robot_position_um).norm() : 0.0;
+        return out;
+    }
+
+    const LabVec_um p = in.robot_position_um;
+    if (plan_pending_) {
+        planFrom(p, in.obstacles_um, in.obstacle_radius_um, in.time_s);
+    } else if (s_.planner_enabled && !goal_is_path_ && phase_ == ControlPhase::Approaching &&
+               in.time_s - last_plan_time_s_ >= s_.replan_min_interval_s) {
+        // Replan when an obstacle moved into the rest of the path (or onto the straight
+        // line). Half the margin is tolerated so that jitter does not cause replanning.
+        const double check = clearance_um(in.obstacle_radius_um) - 0.5 * s_.obstacle_margin_um;
+        const bool blocked =
+            following_plan_ ? PathPlanner::pathBlocked(
+                                  follower_.nodes(),
+                                  static_cast<std::size_t>(std::max(0, follower_.nodeIndex() - 1)),
+                                  in.obstacles_um, check)
+                            : !PathPlanner::segmentFree(p, target_um_, in.obstacles_um, check);
+        if (blocked) {
+            planFrom(p, in.obstacles_um, in.obstacle_radius_um, in.time_s);
+        }
+    }
+
+    const bool adaptive = s_.mode == ControllerMode::Adaptive;
+    const LabVec_um p_ctrl = adaptive ? adaptive_.predictedPosition_um() : p;
+    const double distance = (target_um_ - p).norm();
+    LabVec_um aim = target_um_;
+
+    if (phase_ == ControlPhase::Holding && distance > s_.hold_release_um) {
+        phase_ = ControlPhase::Approaching;
+        following_plan_ = false;
+        follower_.clear();
+    }
+    if (phase_ == ControlPhase::FollowingPath ||
+        (phase_ == ControlPhase::Approaching && following_plan_)) {
+        const PathAim a =
+            follower_.update(p_ctrl, s_.path_following, s_.arrival_threshold_um, s_.lookahead_um);
+        aim = a.aim_um;
+        if (a.finished) {
+            phase_ = ControlPhase::Holding;
+            aim = target_um_;
+        }
+    } else if (phase_ == ControlPhase::Approaching && distance < s_.arrival_threshold_um) {
+        phase_ = ControlPhase::Holding;
+    }
+    if (phase_ == ControlPhase::Holding && goal_is_path_ && s_.end_of_path == EndOfPath::Stop) {
+        phase_ = ControlPhase::Done;
+        adaptive_.noteField(in.time_s, {}, false);
+        ControlOutput out = idleOutput(phase_);
+        out.distance_to_goal_um = distance;
+        return out;
+    }
+
+    const Vec2 dir =
+        adaptive ? adaptive_.fieldDirectionToward(aim) : paper_.update(in.time_s, p, aim - p);
+    adaptive_.noteField(in.time_s, dir, true);
+
+    ControlOutput out = idleOutput(phase_);
+    out.field_on = true;
+    out.field_mT =
+        FieldVector_mT{dir.x * s_.field_magnitude_mT, dir.y * s_.field_magnitude_mT, 0.0};
+    out.aim_point_um = aim;
+    out.distance_to_goal_um = distance;
+    if (!adaptive) {
+        out.window_n = paper_.window();
+    }
+    return out;
+}
+
+}  // namespace microsteer::control
