@@ -1,4 +1,13 @@
 # sim: the simulated world, its microscope (a FrameSource) and its coils (a CoilDriver).
-# Placeholder until the first source file lands: then make it STATIC and list the sources.
-add_library(microsteer_sim INTERFACE)
-target_link_libraries(microsteer_sim INTERFACE microsteer_core microsteer_camera microsteer_coils opencv_core opencv_imgproc)
+add_library(microsteer_sim STATIC
+  SimulationSettings.cpp
+  World.cpp
+  BrightFieldRenderer.cpp
+  SimulatedMicroscope.cpp
+  SimulatedCoils.cpp
+  SimulatedRig.cpp
+)
+target_link_libraries(microsteer_sim PUBLIC microsteer_core microsteer_camera microsteer_coils opencv_core opencv_imgproc)
+microsteer_target_defaults(microsteer_sim)
+# The noise pass takes one square root per pixel; without errno semantics GCC vectorises it.
+set_source_files_properties(BrightFieldRenderer.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")

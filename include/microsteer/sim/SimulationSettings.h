@@ -1,0 +1,94 @@
+#pragma once
+// Every knob of the simulated world, its microscope and its coils, with its default.
+// docs/simulation.md gives the source or the reasoning behind each default.
+
+#include <chrono>
+#include <cstdint>
+#include <optional>
+
+#include "microsteer/core/Coils.h"
+#include "microsteer/core/ImageToLab.h"
+#include "microsteer/core/Vec2.h"
+
+namespace microsteer::sim {
+
+enum class SimulatedColor : std::uint8_t {
+    Mono8 = 1,  // CV_8UC1, what the bright-field cameras of the set-up deliver
+    Bgr8,       // CV_8UC3, the same grey image in three channels (for colour-camera paths)
+};
+
+// Ideal pairs: each coil adds `per_coil_mT_per_A` along its pair's axis (+x,-x,+y,-y,+z,-z
+// channel order), so equal currents in both coils of a pair add up.
+ActuationMatrix_mT_per_A idealPairsActuationMatrix(double per_coil_mT_per_A = 0.5);
+
+struct SimulationSettings {
+    // ---- camera -----------------------------------------------------------------------
+    int width_px{1280};
+    int height_px{1024};
+    double um_per_px{0.345};  // 3.45 um pixels behind a 10x objective
+    double fps{30.0};
+    SimulatedColor color{SimulatedColor::Mono8};
+    double noise_scale{1.0};                  // multiplies shot and read noise; 0 = noise-free
+    double read_noise_DN{1.0};                // camera read noise, grey levels (8-bit) rms
+    double shot_noise_DN_at_background{1.8};  // photon noise rms at the mean background level
+    double background_DN{160.0};              // mean illumination in grey levels
+    double vignetting{0.12};                  // relative brightness lost in the image corners
+    double illumination_gradient{0.06};       // relative left-to-right brightness ramp
+    double defocus_um{0.0};     // |z| distance from focus: wider edges, weaker contrast
+    double cap_contrast{0.18};  // extra darkening of the Janus cap half; 0 = symmetric
+    // Realtime: grab() paces frames at fps on the steady clock (the GUI). Otherwise frames
+    // come as fast as the CPU allows (tests, trials, benchmarks).
+    bool realtime{false};
+
+    // ---- faults of the camera ----------------------------------------------------------
+    double drop_frame_probability{0.0};  // a frame is lost: its sequence number is skipped
+    double late_frame_probability{0.0};  // a frame arrives `late_by` after its exposure
+    std::chrono::milliseconds late_by{50};
+
+    // ---- the robot (particle id 0) ------------------------------------------------------
+    double speed_um_s{8.0};
+    // Angle of the magnetic moment relative to the propulsion heading. Unset: drawn uniform
+    // in (-180, 180] from the seed. Hidden from the controller; only ground truth has it.
+    std::optional<double> offset_deg;
+    // RMS change of the offset after one minute, as a random walk (grows with sqrt(t)).
+    double offset_drift_deg_per_min{0.0};
+    // A deterministic trend of the offset (e.g. a slowly magnetised cap), added to the walk.
+    double offset_steady_drift_deg_per_min{0.0};
+    double intrinsic_turn_rate_deg_s{6.0};       // omega0: curved paths without field
+    std::optional<LabVec_um> start_position_um;  // default: centre of the view
+    double start_heading_deg{0.0};               // lab frame, counter-clockwise from +x
+    double bead_radius_um{2.35};                 // 4.7 um Janus beads
+
+    // ---- other particles ----------------------------------------------------------------
+    int distractor_count{6};                  // passive beads and other swimmers
+    double distractor_swimmer_fraction{0.5};  // share of the distractors that swim
+    int debris_count{0};                      // static, smaller, different look
+
+    // ---- physics ------------------------------------------------------------------------
+    double temperature_C{25.0};
+    double viscosity_mPa_s{0.890};  // water at 25 C
+    // Magnetic torque gain: dphi/dt = k |B| sin(theta_B - phi - alpha). 6 rad/(s mT) turns a
+    // 90 deg misalignment to within 6 deg in 0.5 s at 1 mT.
+    double torque_gain_rad_per_s_mT{6.0};
+    double internal_step_s{0.5e-3};  // Euler-Maruyama step, independent of the frame rate
+    bool brownian{true};             // thermal noise on (tests of pure kinematics turn it off)
+
+    // ---- coils --------------------------------------------------------------------------
+    ActuationMatrix_mT_per_A actuation_mT_per_A{idealPairsActuationMatrix()};
+    double coil_time_constant_s{5e-3};      // first-order lag of the field behind the currents
+    double actuation_latency_s{0.0};        // currents take effect this much simulated time later
+    double coil_current_limit_A{5.0};       // apply() refuses larger magnitudes
+    double measured_current_noise_A{1e-3};  // rms noise on status().measured_A
+    // Fault: the simulated amplifier reports overcurrent (and safe-stops) once simulated time
+    // reaches this.
+    std::optional<double> overcurrent_fault_at_s;
+
+    std::uint64_t seed{1};
+
+    // The conversion every part must use for this image geometry.
+    ImageToLab imageToLab() const { return ImageToLab(um_per_px, height_px); }
+    // Throws std::invalid_argument naming the first bad knob (start-up only).
+    void validate() const;
+};
+
+}  // namespace microsteer::sim

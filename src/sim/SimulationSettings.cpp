@@ -1,0 +1,73 @@
+#include "microsteer/sim/SimulationSettings.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace microsteer::sim {
+
+ActuationMatrix_mT_per_A idealPairsActuationMatrix(double per_coil_mT_per_A) {
+    ActuationMatrix_mT_per_A m = ActuationMatrix_mT_per_A::Zero();
+    for (int axis = 0; axis < 3; ++axis) {
+        m(axis, 2 * axis) = per_coil_mT_per_A;
+        m(axis, 2 * axis + 1) = per_coil_mT_per_A;
+    }
+    return m;
+}
+
+namespace {
+
+void require(bool ok, const std::string& what) {
+    if (!ok) {
+        throw std::invalid_argument("simulation settings: " + what);
+    }
+}
+
+bool isProbability(double p) {
+    return std::isfinite(p) && p >= 0.0 && p <= 1.0;
+}
+
+}  // namespace
+
+void SimulationSettings::validate() const {
+    require(width_px >= 16 && height_px >= 16 && width_px <= 16384 && height_px <= 16384,
+            "image size must be between 16 and 16384 px per side");
+    require(std::isfinite(um_per_px) && um_per_px > 0.0, "um_per_px must be positive");
+    require(std::isfinite(fps) && fps > 0.0 && fps <= 10000.0, "fps must be in (0, 10000]");
+    require(std::isfinite(noise_scale) && noise_scale >= 0.0, "noise_scale must be >= 0");
+    require(read_noise_DN >= 0.0 && shot_noise_DN_at_background >= 0.0,
+            "noise levels must be >= 0");
+    require(background_DN > 0.0 && background_DN < 255.0, "background_DN must be in (0, 255)");
+    require(vignetting >= 0.0 && vignetting < 1.0, "vignetting must be in [0, 1)");
+    require(std::abs(illumination_gradient) < 1.0, "illumination_gradient must be in (-1, 1)");
+    require(std::isfinite(defocus_um), "defocus_um must be finite");
+    require(cap_contrast >= 0.0 && cap_contrast < 1.0, "cap_contrast must be in [0, 1)");
+    require(isProbability(drop_frame_probability) && drop_frame_probability < 1.0,
+            "drop_frame_probability must be in [0, 1)");
+    require(isProbability(late_frame_probability), "late_frame_probability must be in [0, 1]");
+    require(late_by.count() >= 0, "late_by must be >= 0");
+    require(std::isfinite(speed_um_s) && speed_um_s >= 0.0, "speed_um_s must be >= 0");
+    require(!offset_deg || std::isfinite(*offset_deg), "offset_deg must be finite");
+    require(offset_drift_deg_per_min >= 0.0, "offset_drift_deg_per_min must be >= 0");
+    require(std::isfinite(offset_steady_drift_deg_per_min), "offset steady drift must be finite");
+    require(std::isfinite(intrinsic_turn_rate_deg_s), "intrinsic_turn_rate_deg_s must be finite");
+    require(bead_radius_um > 0.1 && bead_radius_um < 50.0, "bead_radius_um must be in (0.1, 50)");
+    require(distractor_count >= 0 && distractor_count <= 1000, "distractor_count: 0..1000");
+    require(distractor_swimmer_fraction >= 0.0 && distractor_swimmer_fraction <= 1.0,
+            "distractor_swimmer_fraction must be in [0, 1]");
+    require(debris_count >= 0 && debris_count <= 1000, "debris_count: 0..1000");
+    require(temperature_C > -20.0 && temperature_C < 100.0, "temperature_C must be in (-20, 100)");
+    require(viscosity_mPa_s > 0.0, "viscosity_mPa_s must be positive");
+    require(std::isfinite(torque_gain_rad_per_s_mT) && torque_gain_rad_per_s_mT >= 0.0,
+            "torque_gain_rad_per_s_mT must be >= 0");
+    require(internal_step_s >= 1e-6 && internal_step_s <= 0.01,
+            "internal_step_s must be in [1e-6, 0.01] s");
+    require(actuation_mT_per_A.allFinite(), "actuation matrix must be finite");
+    require(coil_time_constant_s >= 0.0, "coil_time_constant_s must be >= 0");
+    require(actuation_latency_s >= 0.0 && actuation_latency_s < 10.0,
+            "actuation_latency_s must be in [0, 10)");
+    require(coil_current_limit_A > 0.0, "coil_current_limit_A must be positive");
+    require(measured_current_noise_A >= 0.0, "measured_current_noise_A must be >= 0");
+}
+
+}  // namespace microsteer::sim
