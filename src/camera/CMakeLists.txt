@@ -1,4 +1,17 @@
-# camera: the FrameSource interface and the real sources (OpenCV camera, file, image sequence, GenICam).
-# Placeholder until the first source file lands: then make it STATIC and list the sources.
-add_library(microsteer_camera INTERFACE)
-target_link_libraries(microsteer_camera INTERFACE microsteer_core opencv_core opencv_videoio opencv_imgcodecs opencv_imgproc PkgConfig::ARAVIS)
+# camera: the FrameSource implementations for real inputs (OpenCV camera, video file, image
+# sequence, GenICam through Aravis) and openCameraSource(), which picks one from a spec string.
+add_library(microsteer_camera STATIC
+  LatestFrameSlot.cpp
+  FrameIdUnwrapper.cpp
+  HardwareClockMapper.cpp
+  VideoFileSource.cpp
+  ImageSequencePattern.cpp
+  ImageSequenceSource.cpp
+  OpenCvCameraSource.cpp
+  GenicamPixelFormat.cpp
+  GenicamSource.cpp
+  ListGenicamCameras.cpp
+  OpenCameraSource.cpp
+)
+target_link_libraries(microsteer_camera PUBLIC microsteer_core opencv_core opencv_videoio opencv_imgcodecs opencv_imgproc PkgConfig::ARAVIS Threads::Threads)
+microsteer_target_defaults(microsteer_camera)

@@ -15,7 +15,7 @@
 namespace microsteer {
 
 class FrameSource {
-public:
+  public:
     virtual ~FrameSource() = default;
     FrameSource(const FrameSource&) = delete;
     FrameSource& operator=(const FrameSource&) = delete;
@@ -37,7 +37,7 @@ public:
     // True for the simulated microscope, so the window can say SIMULATION.
     virtual bool isSimulation() const { return false; }
 
-protected:
+  protected:
     FrameSource() = default;
 };
 
