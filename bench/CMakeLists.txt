@@ -9,3 +9,5 @@ function(microsteer_add_benchmark name)
   target_link_libraries(${name} PRIVATE ${B_LIBS} benchmark::benchmark)
   microsteer_target_defaults(${name})
 endfunction()
+
+microsteer_add_benchmark(bench_sim SOURCES bench_sim.cpp LIBS microsteer_sim)
