@@ -1,4 +1,15 @@
-# pipeline: the capture and loop threads, configuration, device selection.
-# Placeholder until the first source file lands: then make it STATIC and list the sources.
-add_library(microsteer_pipeline INTERFACE)
-target_link_libraries(microsteer_pipeline INTERFACE microsteer_core microsteer_vision microsteer_control microsteer_coils microsteer_camera microsteer_sim microsteer_record nlohmann_json::nlohmann_json Threads::Threads)
+# pipeline: the capture and loop threads, the lockstep runner, configuration, device
+# selection and the trial harness. All of the core parts + std::thread; never Qt.
+add_library(microsteer_pipeline STATIC
+  ClosedLoop.cpp
+  Devices.cpp
+  FieldCommanderFactory.cpp
+  LockstepRunner.cpp
+  LoopCore.cpp
+  SettingsJson.cpp
+  TrialHarness.cpp
+)
+target_link_libraries(microsteer_pipeline PUBLIC
+  microsteer_core microsteer_vision microsteer_control microsteer_coils microsteer_camera
+  microsteer_sim microsteer_record nlohmann_json::nlohmann_json Threads::Threads)
+microsteer_target_defaults(microsteer_pipeline)

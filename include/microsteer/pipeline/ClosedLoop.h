@@ -17,7 +17,7 @@
 namespace microsteer::pipeline {
 
 class ClosedLoop {
-public:
+  public:
     ClosedLoop(Devices devices, PipelineSettings settings);
     ~ClosedLoop();
     ClosedLoop(const ClosedLoop&) = delete;
@@ -43,7 +43,7 @@ public:
 
     const PipelineSettings& settings() const;
 
-private:
+  private:
     class Impl;
     std::unique_ptr<Impl> impl_;
 };

@@ -37,7 +37,7 @@ struct UpdateDetectorSettings {
     vision::DetectorSettings settings;
 };
 
-using LoopCommand = std::variant<SelectRobotAt, ClearSelection, SetTarget, SetPath, ClearGoal,
-                                 Arm, Disarm, UpdateControllerSettings, UpdateDetectorSettings>;
+using LoopCommand = std::variant<SelectRobotAt, ClearSelection, SetTarget, SetPath, ClearGoal, Arm,
+                                 Disarm, UpdateControllerSettings, UpdateDetectorSettings>;
 
 }  // namespace microsteer::pipeline

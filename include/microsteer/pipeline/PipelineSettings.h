@@ -33,8 +33,8 @@ struct CoilSettings {
 
 struct TrackingSettings {
     vision::DetectorSettings detector{};
-    double select_radius_um{10.0};      // a click selects the nearest robot within this
-    double max_coast_s{0.5};            // robot not found for longer: lost, field off
+    double select_radius_um{10.0};          // a click selects the nearest robot within this
+    double max_coast_s{0.5};                // robot not found for longer: lost, field off
     double full_detection_interval_s{0.1};  // how often everything in view is detected
 };
 

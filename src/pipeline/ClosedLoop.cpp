@@ -1,0 +1,221 @@
+#include "microsteer/pipeline/ClosedLoop.h"
+
+#include <atomic>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "LatestFrameSlot.h"
+#include "SnapshotPool.h"
+#include "microsteer/coils/ActuationModel.h"
+#include "microsteer/pipeline/FieldCommanderFactory.h"
+#include "microsteer/pipeline/LoopCore.h"
+
+namespace microsteer::pipeline {
+
+namespace {
+// How long a thread waits before it re-checks whether it should stop; also the loop's
+// heartbeat: with no frame for this long it still refreshes the coil status.
+constexpr std::chrono::milliseconds kHeartbeat{50};
+}  // namespace
+
+class ClosedLoop::Impl {
+  public:
+    Impl(Devices devices, PipelineSettings settings)
+        : devices_(std::move(devices))
+        , settings_(std::move(settings))
+        , core_(*devices_.coils, makeFieldCommander(settings_.coils).value(), devices_.image_to_lab,
+                settings_) {}
+
+    ~Impl() { stop(); }
+
+    void start() {
+        if (running_.exchange(true))
+            return;
+        stopping_ = false;
+        capture_thread_ = std::thread([this] { captureLoop(); });
+        loop_thread_ = std::thread([this] { steerLoop(); });
+    }
+
+    void stop() {
+        if (!running_.exchange(false)) {
+            devices_.coils->safeStop();
+            return;
+        }
+        stopping_ = true;
+        slot_.wakeUp();
+        if (loop_thread_.joinable())
+            loop_thread_.join();
+        // The loop thread has ended, so nothing sends currents any more: zero them now.
+        devices_.coils->safeStop();
+        if (capture_thread_.joinable())
+            capture_thread_.join();
+    }
+
+    void post(LoopCommand command) {
+        std::lock_guard lock(commands_mutex_);
+        commands_.push_back(std::move(command));
+    }
+
+    void emergencyStop() noexcept {
+        // Straight to the driver from this thread: the loop may be busy; the flag makes the
+        // loop keep the field off until an explicit Arm.
+        devices_.coils->safeStop();
+        emergency_requested_ = true;
+    }
+
+    std::shared_ptr<const LoopSnapshot> latestSnapshot() const {
+        std::lock_guard lock(snapshot_mutex_);
+        return snapshot_;
+    }
+
+    void setFrameObserver(std::function<void(const std::shared_ptr<const LoopSnapshot>&)> o) {
+        observer_ = std::move(o);
+    }
+
+    const PipelineSettings& settings() const { return settings_; }
+    bool running() const { return running_; }
+
+  private:
+    void captureLoop() {
+        while (!stopping_) {
+            Result<FramePtr> grabbed = devices_.camera->grab(kHeartbeat);
+            if (grabbed.ok()) {
+                slot_.publish(std::move(grabbed.value()), SteadyClock::now());
+                continue;
+            }
+            const Error& e = grabbed.error();
+            if (e.category == ErrorCategory::Timeout || e.category == ErrorCategory::Transient)
+                continue;
+            slot_.publishEnd(e);
+            return;
+        }
+    }
+
+    void steerLoop() {
+        std::vector<LoopCommand> pending;
+        while (!stopping_) {
+            LatestFrameSlot::Taken taken =
+                slot_.take(kHeartbeat, [this] { return stopping_.load(); });
+            if (emergency_requested_.exchange(false))
+                core_.emergencyStop();
+            if (!taken.frame) {
+                if (taken.end) {
+                    // The source ended or failed: nothing to steer on, so the field goes off.
+                    core_.emergencyStop();
+                    end_message_ = std::string("source ") + toString(taken.end->category) + ": " +
+                                   taken.end->message;
+                    publishSnapshot(nullptr);
+                    return;
+                }
+                continue;
+            }
+            {
+                std::lock_guard lock(commands_mutex_);
+                pending.swap(commands_);
+            }
+            for (const LoopCommand& c : pending)
+                core_.handle(c, *taken.frame);
+            pending.clear();
+            core_.steer(*taken.frame, taken.available_at);
+            core_.observe(*taken.frame);
+            publishSnapshot(taken.frame);
+        }
+    }
+
+    void publishSnapshot(const FramePtr& frame) {
+        std::shared_ptr<LoopSnapshot> snapshot = snapshots_.acquire();
+        core_.fillSnapshot(*snapshot);
+        if (frame)
+            snapshot->frame = frame;
+        else if (auto previous = latestSnapshot())
+            snapshot->frame = previous->frame;
+        snapshot->simulation = devices_.camera->isSimulation();
+        snapshot->source_description = devices_.camera->describe();
+        snapshot->coil_description = devices_.coils->describe();
+        snapshot->statistics.frames_dropped = slot_.dropped() + devices_.camera->droppedFrames();
+        if (!end_message_.empty())
+            snapshot->message = end_message_;
+        snapshot->statistics.recording_frames_dropped = recording_dropped_.load();
+        ++frames_processed_;
+        snapshot->statistics.frames_processed = frames_processed_;
+        updateFps(*snapshot);
+        std::shared_ptr<const LoopSnapshot> published = std::move(snapshot);
+        {
+            std::lock_guard lock(snapshot_mutex_);
+            snapshot_ = published;
+        }
+        if (observer_)
+            observer_(published);
+    }
+
+    void updateFps(LoopSnapshot& s) {
+        const SteadyTime now = SteadyClock::now();
+        if (frames_processed_ == 1)
+            fps_window_start_ = now;
+        const double elapsed = toSeconds(now - fps_window_start_);
+        if (elapsed >= 1.0) {
+            fps_ = static_cast<double>(frames_processed_ - fps_window_frames_) / elapsed;
+            fps_window_start_ = now;
+            fps_window_frames_ = frames_processed_;
+        }
+        s.statistics.fps = fps_;
+    }
+
+    Devices devices_;
+    PipelineSettings settings_;
+    LoopCore core_;
+    LatestFrameSlot slot_;
+    SnapshotPool snapshots_;
+
+    std::atomic<bool> running_{false};
+    std::atomic<bool> stopping_{false};
+    std::atomic<bool> emergency_requested_{false};
+    std::thread capture_thread_;
+    std::thread loop_thread_;
+
+    std::mutex commands_mutex_;
+    std::vector<LoopCommand> commands_;
+
+    mutable std::mutex snapshot_mutex_;
+    std::shared_ptr<const LoopSnapshot> snapshot_;
+    std::function<void(const std::shared_ptr<const LoopSnapshot>&)> observer_;
+
+    std::string end_message_;
+    std::atomic<std::uint64_t> recording_dropped_{0};
+    std::uint64_t frames_processed_{0};
+    SteadyTime fps_window_start_{};
+    std::uint64_t fps_window_frames_{0};
+    double fps_{0.0};
+};
+
+ClosedLoop::ClosedLoop(Devices devices, PipelineSettings settings)
+    : impl_(std::make_unique<Impl>(std::move(devices), std::move(settings))) {}
+ClosedLoop::~ClosedLoop() = default;
+void ClosedLoop::start() {
+    impl_->start();
+}
+void ClosedLoop::stop() {
+    impl_->stop();
+}
+bool ClosedLoop::running() const {
+    return impl_->running();
+}
+void ClosedLoop::post(LoopCommand command) {
+    impl_->post(std::move(command));
+}
+void ClosedLoop::emergencyStop() noexcept {
+    impl_->emergencyStop();
+}
+std::shared_ptr<const LoopSnapshot> ClosedLoop::latestSnapshot() const {
+    return impl_->latestSnapshot();
+}
+void ClosedLoop::setFrameObserver(
+    std::function<void(const std::shared_ptr<const LoopSnapshot>&)> observer) {
+    impl_->setFrameObserver(std::move(observer));
+}
+const PipelineSettings& ClosedLoop::settings() const {
+    return impl_->settings();
+}
+
+}  // namespace microsteer::pipeline

@@ -1,0 +1,84 @@
+#include "microsteer/pipeline/Devices.h"
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include "PrimedFrameSource.h"
+#include "microsteer/camera/OpenCameraSource.h"
+#include "microsteer/sim/SimulatedRig.h"
+
+namespace microsteer::pipeline {
+
+namespace {
+
+// A real camera may need a moment to deliver its first frame (auto-exposure, negotiation).
+constexpr std::chrono::milliseconds kFirstFrameTimeout{5000};
+
+bool isSimulated(const std::string& spec) {
+    return spec.empty() || spec == "sim";
+}
+
+Result<Devices> openRealCamera(const PipelineSettings& settings, Devices devices) {
+    CameraSourceOptions options;
+    if (settings.source.fps > 0.0)
+        options.image_sequence_fps = settings.source.fps;
+    Result<std::unique_ptr<FrameSource>> opened = openCameraSource(settings.source.spec, options);
+    if (!opened)
+        return opened.error();
+    // The loop needs the image height to place the lab origin: look at the first frame.
+    Result<FramePtr> first = opened.value()->grab(kFirstFrameTimeout);
+    if (!first) {
+        return makeError(first.error().category,
+                         opened.value()->describe() + ": no first frame: " + first.error().message);
+    }
+    devices.image_to_lab = ImageToLab(settings.source.um_per_px, first.value()->image.rows);
+    devices.camera =
+        std::make_unique<PrimedFrameSource>(std::move(opened.value()), std::move(first.value()));
+    return devices;
+}
+
+}  // namespace
+
+Result<Devices> openDevices(const PipelineSettings& settings) {
+    if (settings.source.um_per_px <= 0.0 || !std::isfinite(settings.source.um_per_px)) {
+        return makeError(ErrorCategory::InvalidArgument,
+                         "source.um_per_px must be a positive number of micrometres per pixel");
+    }
+    Devices devices;
+    std::unique_ptr<CoilDriver> simulated_coils;
+    const bool sim_camera = isSimulated(settings.source.spec);
+    const bool sim_coils = isSimulated(settings.coils.spec);
+    if (sim_camera || sim_coils) {
+        // One world for the simulated microscope and the simulated coils, so the coils move
+        // what the camera sees.
+        try {
+            sim::SimulatedRig rig = sim::makeSimulatedRig(settings.simulation);
+            devices.world = rig.world;
+            if (sim_camera) {
+                devices.image_to_lab = settings.simulation.imageToLab();
+                devices.camera = std::move(rig.camera);
+            }
+            simulated_coils = std::move(rig.coils);
+        } catch (const std::exception& e) {
+            return makeError(ErrorCategory::InvalidArgument,
+                             std::string("simulation settings: ") + e.what());
+        }
+    }
+    if (!sim_camera) {
+        Result<Devices> with_camera = openRealCamera(settings, std::move(devices));
+        if (!with_camera)
+            return with_camera.error();
+        devices = std::move(with_camera.value());
+    }
+    if (sim_coils) {
+        devices.coils = std::move(simulated_coils);
+    } else {
+        // TODO(lead): the amplifier driver lands with the coil-driver work.
+        return makeError(ErrorCategory::InvalidArgument,
+                         "coils '" + settings.coils.spec + "': not available yet");
+    }
+    return devices;
+}
+
+}  // namespace microsteer::pipeline

@@ -1,0 +1,389 @@
+#include "microsteer/pipeline/LoopCore.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "microsteer/core/Angles.h"
+
+namespace microsteer::pipeline {
+
+namespace {
+
+template <class... Ts>
+struct Overloaded : Ts... {
+    using Ts::operator()...;
+};
+template <class... Ts>
+Overloaded(Ts...) -> Overloaded<Ts...>;
+
+const char* modeName(control::ControllerMode mode) {
+    return mode == control::ControllerMode::Paper ? "paper" : "adaptive";
+}
+
+const char* phaseName(control::ControlPhase phase) {
+    switch (phase) {
+        case control::ControlPhase::Idle:
+            return "idle";
+        case control::ControlPhase::Approaching:
+            return "approaching";
+        case control::ControlPhase::FollowingPath:
+            return "following path";
+        case control::ControlPhase::Holding:
+            return "holding";
+        case control::ControlPhase::Done:
+            return "done";
+    }
+    return "unknown";
+}
+
+RobotTrackState toTrackState(vision::TrackStatus status) {
+    switch (status) {
+        case vision::TrackStatus::NoSelection:
+            return RobotTrackState::NoSelection;
+        case vision::TrackStatus::Tracking:
+            return RobotTrackState::Tracking;
+        case vision::TrackStatus::Coasting:
+            return RobotTrackState::Coasting;
+        case vision::TrackStatus::Lost:
+            return RobotTrackState::Lost;
+    }
+    return RobotTrackState::Lost;
+}
+
+vision::DetectorSettings detectorFor(const PipelineSettings& s, const ImageToLab& image_to_lab) {
+    vision::DetectorSettings d = s.tracking.detector;
+    d.um_per_px = image_to_lab.umPerPx();
+    return d;
+}
+
+vision::RobotTrackerSettings robotTrackerFor(const PipelineSettings& s) {
+    vision::RobotTrackerSettings r;
+    r.max_coast_s = s.tracking.max_coast_s;
+    return r;
+}
+
+vision::MultiObjectTrackerSettings everythingTrackerFor(const PipelineSettings& s,
+                                                        const ImageToLab& image_to_lab) {
+    vision::MultiObjectTrackerSettings m;
+    // A swimmer at 3x the nominal speed moves this far between two detection passes.
+    const double max_step_um = 3.0 * std::max(8.0, s.simulation.speed_um_s) *
+                               std::max(s.tracking.full_detection_interval_s, 1.0 / 30.0);
+    m.search_range_px = image_to_lab.toPixels(std::max(max_step_um, s.control.robot_radius_um));
+    m.memory_frames = 3;
+    return m;
+}
+
+// Trail length: the last few seconds at up to 60 fps.
+constexpr double kTrailSeconds = 5.0;
+constexpr std::size_t kTrailCapacity = static_cast<std::size_t>(kTrailSeconds * 60.0);
+
+}  // namespace
+
+LoopCore::LoopCore(CoilDriver& coils, coils::FieldCommander field_commander,
+                   ImageToLab image_to_lab, const PipelineSettings& settings)
+    : coils_(coils)
+    , field_commander_(std::move(field_commander))
+    , image_to_lab_(image_to_lab)
+    , settings_(settings)
+    , detector_(detectorFor(settings, image_to_lab))
+    , robot_tracker_(detectorFor(settings, image_to_lab), robotTrackerFor(settings))
+    , everything_tracker_(everythingTrackerFor(settings, image_to_lab))
+    , controller_(settings.control) {
+    detections_.reserve(1024);
+    obstacles_um_.reserve(1024);
+    trail_px_.reserve(kTrailCapacity);
+    trail_capacity_ = kTrailCapacity;
+    telemetry_.mode = modeName(settings.control.mode);
+    telemetry_.phase = phaseName(control::ControlPhase::Idle);
+}
+
+void LoopCore::handle(const LoopCommand& command, const Frame& current_frame) {
+    std::visit(
+        Overloaded{
+            [&](const SelectRobotAt& c) { selectNearest(current_frame, c.point_px, c.radius_px); },
+            [&](const ClearSelection&) {
+                robot_tracker_.clear();
+                trail_px_.clear();
+                setMessage("");
+            },
+            [&](const SetTarget& c) {
+                controller_.setGoal(control::Goal{c.target_um, {}});
+                goal_um_ = c.target_um;
+                has_goal_ = true;
+                goal_done_ = false;
+            },
+            [&](const SetPath& c) {
+                if (c.path_um.empty())
+                    return;
+                controller_.setGoal(control::Goal{std::nullopt, c.path_um});
+                goal_um_ = c.path_um.back();
+                has_goal_ = true;
+                goal_done_ = false;
+            },
+            [&](const ClearGoal&) {
+                controller_.clearGoal();
+                goal_um_.reset();
+                has_goal_ = false;
+                goal_done_ = false;
+            },
+            [&](const Arm&) {
+                Result<void> armed = coils_.arm();
+                if (!armed) {
+                    armed_ = false;
+                    setMessage("cannot arm the coils: " + armed.error().message);
+                    return;
+                }
+                armed_ = true;
+                disarmed_because_ = FieldOffReason::NotArmed;
+                last_command_time_.reset();
+                setMessage("");
+            },
+            [&](const Disarm&) {
+                coils_.safeStop();
+                armed_ = false;
+                disarmed_because_ = FieldOffReason::NotArmed;
+            },
+            [&](const UpdateControllerSettings& c) {
+                settings_.control = c.settings;
+                controller_.setSettings(c.settings);
+                telemetry_.mode = modeName(c.settings.mode);
+            },
+            [&](const UpdateDetectorSettings& c) {
+                settings_.tracking.detector = c.settings;
+                const vision::DetectorSettings d = detectorFor(settings_, image_to_lab_);
+                detector_ = vision::BlobDetector(d);
+                const bool had = robot_tracker_.hasSelection();
+                const PixelVec at = robot_tracker_.position_px();
+                robot_tracker_ = vision::RobotTracker(d, robotTrackerFor(settings_));
+                if (had)
+                    robot_tracker_.selectAt(at);
+                detections_frame_ = ~0ULL;
+            },
+        },
+        command);
+}
+
+void LoopCore::emergencyStop() noexcept {
+    coils_.safeStop();
+    armed_ = false;
+    disarmed_because_ = FieldOffReason::EmergencyStop;
+    telemetry_.armed = false;
+    telemetry_.field_on = false;
+    telemetry_.field_off_reason = FieldOffReason::EmergencyStop;
+    telemetry_.currents_commanded_A = {};
+    last_field_mT_ = {};
+    message_ = "emergency stop: coils at zero; arm again to continue";
+}
+
+void LoopCore::ensureDetections(const Frame& frame) {
+    if (detections_frame_ == frame.sequence)
+        return;
+    if (Result<void> r = detector_.detect(frame.image, detections_); !r) {
+        detections_.clear();
+        setMessage("detection failed: " + r.error().message);
+    }
+    detections_frame_ = frame.sequence;
+}
+
+void LoopCore::selectNearest(const Frame& frame, PixelVec point_px, double radius_px) {
+    ensureDetections(frame);
+    trail_px_.clear();
+    if (std::isinf(radius_px)) {
+        if (detections_.empty()) {
+            robot_tracker_.clear();
+            setMessage("nothing to select: no robot detected in this frame");
+            return;
+        }
+        robot_tracker_.selectNearest(point_px, detections_);
+        return;
+    }
+    if (!robot_tracker_.select(point_px, detections_, radius_px))
+        setMessage("");
+}
+
+void LoopCore::commandZero() {
+    telemetry_.currents_commanded_A = field_commander_.zero();
+    telemetry_.field_commanded_mT = {};
+    last_field_mT_ = {};
+    if (armed_) {
+        if (Result<void> r = coils_.apply(telemetry_.currents_commanded_A); !r) {
+            coils_.safeStop();
+            armed_ = false;
+            disarmed_because_ = FieldOffReason::CoilFault;
+            setMessage("coil command failed, coils stopped: " + r.error().message);
+        }
+    }
+}
+
+const TelemetrySample& LoopCore::steer(const Frame& frame, SteadyTime available_at) {
+    TelemetrySample& t = telemetry_;
+    t.frame_sequence = frame.sequence;
+    t.t_s = frame.source_time_s;
+    t.frame_time = frame.capture_time;
+
+    // 1. Where is the robot?
+    const vision::TrackUpdate update = robot_tracker_.update(frame.image, frame.source_time_s);
+    t.track_state = toTrackState(update.status);
+    t.robot_id = robot_tracker_.hasSelection() ? 0 : -1;
+    const bool tracked = update.status == vision::TrackStatus::Tracking;
+    if (update.status != vision::TrackStatus::NoSelection) {
+        t.robot_px = update.position_px;
+        t.robot_um = image_to_lab_.toLab(update.position_px);
+        if (tracked) {
+            if (trail_px_.size() == trail_capacity_)
+                trail_px_.erase(trail_px_.begin());
+            trail_px_.push_back(update.position_px);
+        }
+    }
+    if (update.status == vision::TrackStatus::Lost) {
+        setMessage(std::string("robot lost (") + vision::toString(update.reason) +
+                   "): field off; click the robot to select it again");
+    }
+
+    // 2. Is the coil layer healthy?
+    const CoilStatus coil_status = coils_.status();
+    t.currents_measured_A = coil_status.measured_A;
+    if (armed_ && (!coil_status.connected || coil_status.fault_flags != 0 || !coil_status.armed)) {
+        coils_.safeStop();
+        armed_ = false;
+        disarmed_because_ = FieldOffReason::CoilFault;
+        setMessage("coil fault, coils stopped: " +
+                   (coil_status.message.empty() ? std::string("amplifier not armed")
+                                                : coil_status.message) +
+                   "; fix the cause and arm again");
+    }
+
+    // 3. Decide the field.
+    FieldOffReason reason = FieldOffReason::None;
+    control::ControlOutput out{};
+    const bool have_robot = tracked || update.status == vision::TrackStatus::Coasting;
+    if (have_robot && has_goal_) {
+        control::ControlInput in;
+        in.time_s = frame.source_time_s;
+        in.robot_position_um = t.robot_um;
+        in.robot_valid = tracked;
+        in.obstacles_um = obstacles_um_;
+        in.obstacle_radius_um = settings_.control.robot_radius_um;
+        out = controller_.update(in);
+        t.phase = phaseName(out.phase);
+        t.offset_estimate_rad = out.offset_estimate_rad;
+        t.offset_confidence = out.offset_confidence;
+        t.heading_snr = out.heading_snr;
+        t.window_n = out.window_n;
+        t.velocity_um_s = out.velocity_um_s;
+        t.node_index = out.node_index;
+        t.node_count = out.node_count;
+        t.has_target = true;
+        t.target_um = out.aim_point_um;
+        t.distance_to_goal_um = out.distance_to_goal_um;
+        if (out.phase == control::ControlPhase::Done)
+            goal_done_ = true;
+    } else {
+        t.phase = phaseName(control::ControlPhase::Idle);
+        t.has_target = goal_um_.has_value();
+        if (goal_um_)
+            t.target_um = *goal_um_;
+        if (tracked)
+            t.velocity_um_s = image_to_lab_.displacementToLab(update.velocity_px_s);
+    }
+
+    if (!armed_)
+        reason = disarmed_because_;
+    else if (update.status == vision::TrackStatus::NoSelection)
+        reason = FieldOffReason::NoSelection;
+    else if (update.status == vision::TrackStatus::Lost)
+        reason = FieldOffReason::TrackLost;
+    else if (!has_goal_)
+        reason = FieldOffReason::NoGoal;
+    else if (goal_done_)
+        reason = FieldOffReason::GoalDone;
+    else if (!out.field_on)
+        reason = FieldOffReason::TrackCoasting;
+
+    // 4. Command the coils.
+    const SteadyTime now = SteadyClock::now();
+    if (reason == FieldOffReason::None) {
+        const auto dt = last_command_time_ ? now - *last_command_time_ : SteadyClock::duration{};
+        const coils::CommandedCurrents c = field_commander_.command(out.field_mT, dt);
+        if (Result<void> r = coils_.apply(c.currents_A); !r) {
+            coils_.safeStop();
+            armed_ = false;
+            reason = disarmed_because_ = FieldOffReason::CoilFault;
+            setMessage("coil command failed, coils stopped: " + r.error().message);
+            t.currents_commanded_A = {};
+            t.field_commanded_mT = {};
+        } else {
+            t.currents_commanded_A = c.currents_A;
+            t.field_commanded_mT = c.achieved_lab_mT;
+            last_field_mT_ = c.achieved_lab_mT;
+        }
+    } else {
+        commandZero();
+    }
+    last_command_time_ = now;
+    t.armed = armed_;
+    t.field_on = reason == FieldOffReason::None;
+    t.field_off_reason = reason;
+    t.loop_latency_ms = Milliseconds(SteadyClock::now() - available_at).count();
+    latencies_.add(t.loop_latency_ms);
+
+    // Ground truth rides along for telemetry only; the controller never saw it.
+    t.has_truth = false;
+    if (frame.ground_truth && !frame.ground_truth->particles.empty()) {
+        const ParticleTruth& robot = frame.ground_truth->particles.front();
+        t.has_truth = true;
+        t.truth_robot_um = robot.position_um;
+        t.truth_heading_rad = robot.heading_rad;
+        t.truth_offset_rad = robot.moment_offset_rad;
+    }
+    return t;
+}
+
+void LoopCore::observe(const Frame& frame) {
+    const bool due = frame.source_time_s - last_full_detection_s_ >=
+                     settings_.tracking.full_detection_interval_s;
+    if (!due && detections_frame_ != frame.sequence)
+        return;
+    ensureDetections(frame);
+    last_full_detection_s_ = frame.source_time_s;
+    everything_tracker_.update(detections_, frame.source_time_s);
+
+    // Everything but the robot itself is an obstacle for the planner.
+    obstacles_um_.clear();
+    const double self_radius_px = image_to_lab_.toPixels(settings_.control.robot_radius_um * 1.5);
+    const bool has_robot = robot_tracker_.hasSelection();
+    const PixelVec robot_px = robot_tracker_.position_px();
+    for (const vision::Detection& d : detections_) {
+        if (has_robot && (d.position_px - robot_px).norm() < self_radius_px)
+            continue;
+        obstacles_um_.push_back(image_to_lab_.toLab(d.position_px));
+    }
+}
+
+void LoopCore::fillSnapshot(LoopSnapshot& s) const {
+    s.telemetry = telemetry_;
+    s.image_to_lab = image_to_lab_;
+    s.particles.clear();
+    for (const vision::Track& track : everything_tracker_.tracks()) {
+        if (track.missed_frames > 0)
+            continue;
+        s.particles.push_back(ParticleRecord{
+            telemetry_.frame_sequence, track.id, track.position_px.x, track.position_px.y,
+            track.last.mass, track.last.size_px, track.last.eccentricity});
+    }
+    s.trail_px.assign(trail_px_.begin(), trail_px_.end());
+    const auto nodes = controller_.pathNodes();
+    s.path_nodes_um.assign(nodes.begin(), nodes.end());
+    const auto planned = controller_.plannedPath();
+    s.planned_path_um.assign(planned.begin(), planned.end());
+    s.goal_um = goal_um_;
+    s.obstacles_um.assign(obstacles_um_.begin(), obstacles_um_.end());
+    s.obstacle_radius_um = settings_.control.robot_radius_um + settings_.control.obstacle_margin_um;
+    s.coils = coils_.status();
+    s.statistics.latency_ms_median = latencies_.quantile(0.5);
+    s.statistics.latency_ms_p99 = latencies_.quantile(0.99);
+    s.message = message_;
+}
+
+}  // namespace microsteer::pipeline

@@ -1,0 +1,256 @@
+#include "microsteer/pipeline/TrialHarness.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <stdexcept>
+
+#include "microsteer/core/Angles.h"
+#include "microsteer/pipeline/LockstepRunner.h"
+
+namespace microsteer::pipeline {
+
+namespace {
+
+double quantile(std::vector<double> values, double q) {
+    if (values.empty())
+        return std::numeric_limits<double>::quiet_NaN();
+    std::sort(values.begin(), values.end());
+    const double pos = q * static_cast<double>(values.size() - 1);
+    const auto lo = static_cast<std::size_t>(std::floor(pos));
+    const auto hi = std::min(lo + 1, values.size() - 1);
+    const double frac = pos - static_cast<double>(lo);
+    return values[lo] * (1.0 - frac) + values[hi] * frac;
+}
+
+bool insideView(LabVec_um p, const ImageToLab& image_to_lab, int width_px, int height_px,
+                double margin_um) {
+    const PixelVec px = image_to_lab.toPixels(p);
+    const double m = image_to_lab.toPixels(margin_um);
+    return px.x >= m && px.y >= m && px.x <= width_px - 1 - m && px.y <= height_px - 1 - m;
+}
+
+// A drawn-like S curve: one sine period across the span, sampled every 0.5 um as a mouse
+// would, starting at `start` and running along `direction_rad`.
+std::vector<LabVec_um> sCurve(LabVec_um start, double direction_rad, double span_um,
+                              double amplitude_um) {
+    std::vector<LabVec_um> points;
+    const int n = static_cast<int>(span_um / 0.5);
+    for (int i = 0; i <= n; ++i) {
+        const double u = static_cast<double>(i) / n;
+        const LabVec_um local{u * span_um, amplitude_um * std::sin(2.0 * kPi * u)};
+        points.push_back(start + local.rotated(direction_rad));
+    }
+    return points;
+}
+
+double polylineLength_um(std::span<const LabVec_um> line) {
+    double length = 0.0;
+    for (std::size_t i = 1; i < line.size(); ++i)
+        length += (line[i] - line[i - 1]).norm();
+    return length;
+}
+
+}  // namespace
+
+double distanceToPolyline_um(LabVec_um p, std::span<const LabVec_um> line) {
+    if (line.empty())
+        return std::numeric_limits<double>::infinity();
+    double best = (p - line.front()).norm();
+    for (std::size_t i = 1; i < line.size(); ++i) {
+        const LabVec_um a = line[i - 1];
+        const LabVec_um ab = line[i] - a;
+        const double len2 = ab.squaredNorm();
+        const double u = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+        best = std::min(best, (p - (a + ab * u)).norm());
+    }
+    return best;
+}
+
+TrialResult runTrial(const TrialConfig& config, int index, std::vector<double>& latencies_ms) {
+    if (config.speed_um_s <= 0.0)
+        throw std::invalid_argument("speed must be positive");
+    if (config.fps <= 0.0)
+        throw std::invalid_argument("fps must be positive");
+    TrialResult result;
+    result.index = index;
+    result.seed = config.seed + static_cast<std::uint64_t>(index);
+
+    // The geometry of this trial, drawn from its own seed (the world has its own stream).
+    std::mt19937_64 rng(result.seed * 0x9E3779B97F4A7C15ULL + 17);
+    std::uniform_real_distribution<double> angle(-kPi, kPi);
+
+    PipelineSettings settings;
+    sim::SimulationSettings& world = settings.simulation;
+    world.seed = result.seed;
+    world.width_px = config.width_px;
+    world.height_px = config.height_px;
+    world.um_per_px = config.um_per_px;
+    world.fps = config.fps;
+    world.speed_um_s = config.speed_um_s;
+    world.noise_scale = config.noise_scale;
+    world.offset_drift_deg_per_min = config.offset_drift_deg_per_min;
+    world.actuation_latency_s = config.latency_ms / 1000.0;
+    world.distractor_count = config.distractors;
+    world.realtime = false;
+    world.start_heading_deg = radToDeg(angle(rng));
+    const ImageToLab image_to_lab = world.imageToLab();
+    const LabVec_um centre =
+        image_to_lab.toLab(PixelVec{(config.width_px - 1) / 2.0, (config.height_px - 1) / 2.0});
+
+    settings.control = control::ControllerSettings::forMode(config.mode);
+    settings.control.planner_enabled = false;
+
+    // The task: a target at a fixed distance in a random direction that stays in view, or an
+    // S curve through the centre.
+    std::vector<LabVec_um> drawn_path;
+    LabVec_um target{};
+    LabVec_um start = centre;
+    const double margin_um = 15.0;
+    if (config.task == TrialTask::Target) {
+        bool placed = false;
+        for (int attempt = 0; attempt < 200 && !placed; ++attempt) {
+            target = centre + LabVec_um::fromAngle(angle(rng), config.distance_um);
+            placed = insideView(target, image_to_lab, config.width_px, config.height_px, margin_um);
+        }
+        if (!placed)
+            throw std::invalid_argument("the target distance does not fit in the view");
+        result.straight_line_s = config.distance_um / config.speed_um_s;
+    } else {
+        bool placed = false;
+        for (int attempt = 0; attempt < 200 && !placed; ++attempt) {
+            const double direction = angle(rng);
+            start = centre - LabVec_um::fromAngle(direction, config.path_span_um / 2.0);
+            drawn_path = sCurve(start, direction, config.path_span_um, config.path_amplitude_um);
+            placed = std::all_of(drawn_path.begin(), drawn_path.end(), [&](LabVec_um p) {
+                return insideView(p, image_to_lab, config.width_px, config.height_px, margin_um);
+            });
+        }
+        if (!placed)
+            throw std::invalid_argument("the path does not fit in the view");
+        target = drawn_path.back();
+        result.straight_line_s = polylineLength_um(drawn_path) / config.speed_um_s;
+    }
+    world.start_position_um = start;
+
+    Result<Devices> devices = openDevices(settings);
+    if (!devices)
+        throw std::invalid_argument(devices.error().message);
+    LockstepRunner runner(std::move(devices.value()), settings);
+
+    // The first frame: "click" the robot where the experimenter sees it, arm, give the task.
+    if (Result<void> r = runner.step(); !r) {
+        result.failure = "no first frame: " + r.error().message;
+        return result;
+    }
+    const GroundTruth& truth0 = *runner.lastFrame()->ground_truth;
+    result.true_offset_deg = radToDeg(truth0.particles.front().moment_offset_rad);
+    const double diameter_px = image_to_lab.toPixels(2.0 * world.bead_radius_um);
+    runner.post(SelectRobotAt{image_to_lab.toPixels(truth0.particles.front().position_um),
+                              2.0 * diameter_px});
+    runner.post(Arm{});
+    if (config.task == TrialTask::Target)
+        runner.post(SetTarget{target});
+    else
+        runner.post(SetPath{drawn_path});
+
+    const double t0 = runner.lastFrame()->source_time_s;
+    const double deadline_s = config.timeout_factor * result.straight_line_s;
+    std::optional<double> arrived_at;
+    std::vector<double> hold_distances;
+    std::vector<double> latencies;
+    bool following = config.task == TrialTask::Path;
+    while (true) {
+        if (Result<void> r = runner.step(); !r) {
+            result.failure = "source ended: " + r.error().message;
+            break;
+        }
+        ++result.frames;
+        const TelemetrySample& t = runner.telemetry();
+        latencies.push_back(t.loop_latency_ms);
+        const double elapsed = runner.lastFrame()->source_time_s - t0;
+        const LabVec_um robot = runner.lastFrame()->ground_truth->particles.front().position_um;
+        const double to_target = (robot - target).norm();
+
+        if (t.track_state == RobotTrackState::Lost) {
+            result.failure = "the tracker lost the robot";
+            break;
+        }
+        if (following) {
+            const double cross_track = distanceToPolyline_um(robot, drawn_path);
+            result.path_squared_error_sum_um2 += cross_track * cross_track;
+            ++result.path_samples;
+            const bool at_end =
+                t.phase == std::string_view("holding") || t.phase == std::string_view("done");
+            if (at_end && to_target <= config.arrival_um + 5.0)
+                following = false;
+        }
+        if (!arrived_at && !following && to_target <= config.arrival_um) {
+            arrived_at = elapsed;
+        }
+        if (arrived_at) {
+            // A path trial ends at the path's end; a target trial measures the hold first.
+            if (config.task == TrialTask::Path || elapsed - *arrived_at >= config.hold_s)
+                break;
+            hold_distances.push_back(to_target);
+        } else if (elapsed > deadline_s) {
+            result.failure = "not there within " + std::to_string(config.timeout_factor) +
+                             "x the straight-line time";
+            break;
+        }
+    }
+
+    result.final_offset_estimate_deg = radToDeg(runner.telemetry().offset_estimate_rad);
+    if (result.path_samples > 0)
+        result.path_rms_um = std::sqrt(result.path_squared_error_sum_um2 / result.path_samples);
+    if (arrived_at && result.failure.empty()) {
+        result.success = true;
+        result.arrival_s = *arrived_at;
+        result.time_ratio = *arrived_at / result.straight_line_s;
+        result.hold_radius_um = quantile(hold_distances, 0.5);
+    }
+    result.latency_ms_median = quantile(latencies, 0.5);
+    result.latency_ms_p99 = quantile(latencies, 0.99);
+    latencies_ms.insert(latencies_ms.end(), latencies.begin(), latencies.end());
+    return result;
+}
+
+TrialSummary summarize(const TrialConfig& config, std::span<const TrialResult> results,
+                       std::span<const double> latencies_ms) {
+    TrialSummary s;
+    s.trials = static_cast<int>(results.size());
+    std::vector<double> ratios, holds, completions;
+    double squared = 0.0;
+    int samples = 0;
+    int successes = 0;
+    for (const TrialResult& r : results) {
+        squared += r.path_squared_error_sum_um2;
+        samples += r.path_samples;
+        if (!r.success)
+            continue;
+        ++successes;
+        ratios.push_back(r.time_ratio);
+        holds.push_back(r.hold_radius_um);
+        completions.push_back(r.arrival_s);
+    }
+    s.success_rate = s.trials > 0 ? static_cast<double>(successes) / s.trials : 0.0;
+    if (!ratios.empty()) {
+        s.time_ratio_median = quantile(ratios, 0.5);
+        s.time_ratio_p90 = quantile(ratios, 0.9);
+    }
+    if (config.task == TrialTask::Target && !holds.empty())
+        s.hold_radius_um_median = quantile(holds, 0.5);
+    if (config.task == TrialTask::Path) {
+        if (samples > 0)
+            s.path_rms_um = std::sqrt(squared / samples);
+        if (!completions.empty())
+            s.path_completion_s_median = quantile(completions, 0.5);
+    }
+    const std::vector<double> all(latencies_ms.begin(), latencies_ms.end());
+    s.latency_ms_median = all.empty() ? 0.0 : quantile(all, 0.5);
+    s.latency_ms_p99 = all.empty() ? 0.0 : quantile(all, 0.99);
+    return s;
+}
+
+}  // namespace microsteer::pipeline
