@@ -1,2 +1,28 @@
 # The Qt Widgets desktop app. The only place (with tests/gui) that links Qt.
-# (filled by the desktop app work)
+find_package(Qt6 REQUIRED COMPONENTS Widgets Charts)
+qt_standard_project_setup()
+
+# The widgets as a library, so tests/gui drives the very same window the app shows.
+add_library(microsteer_ui STATIC
+  CurrentBars.cpp
+  CurrentBars.h
+  FrameImage.cpp
+  FrameImage.h
+  LoopPort.h
+  MainWindow.cpp
+  MainWindow.h
+  OverlayPainterQt.cpp
+  OverlayPainterQt.h
+  PlotsPanel.cpp
+  PlotsPanel.h
+  Theme.cpp
+  Theme.h
+  VideoView.cpp
+  VideoView.h
+  ViewTransform.cpp
+  ViewTransform.h
+)
+set_target_properties(microsteer_ui PROPERTIES AUTOMOC ON)
+target_include_directories(microsteer_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(microsteer_ui PUBLIC microsteer_core opencv_core Qt6::Widgets Qt6::Charts)
+microsteer_target_defaults(microsteer_ui)

@@ -1,0 +1,23 @@
+# GUI tests: Qt Test on the offscreen platform (no display needed), label gui.
+find_package(Qt6 REQUIRED COMPONENTS Test)
+
+# microsteer_add_qtest(<name> SOURCES ... [LIBS ...] [TIMEOUT s])
+function(microsteer_add_qtest name)
+  cmake_parse_arguments(T "" "TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 60)
+  endif()
+  add_executable(${name} ${T_SOURCES})
+  set_target_properties(${name} PROPERTIES AUTOMOC ON)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE microsteer_ui Qt6::Test ${T_LIBS})
+  target_compile_definitions(${name} PRIVATE MICROSTEER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  microsteer_target_defaults(${name})
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES LABELS gui TIMEOUT ${T_TIMEOUT}
+    ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+endfunction()
+
+microsteer_add_qtest(gui_view_transform SOURCES ViewTransformTest.cpp)
+microsteer_add_qtest(gui_overlay_painter SOURCES OverlayPainterTest.cpp)
+microsteer_add_qtest(gui_main_window SOURCES MainWindowTest.cpp FakeLoop.h LIBS opencv_imgproc)

@@ -1,0 +1,34 @@
+#pragma once
+// What the window needs from a running loop: observe the newest snapshot, send commands, stop.
+// The real implementation forwards to pipeline::ClosedLoop (ClosedLoopPort); GUI tests that
+// need no physics use a fake. Every call returns at once: the GUI never waits for the loop.
+
+#include <memory>
+#include <vector>
+
+#include "microsteer/core/Vec2.h"
+#include "microsteer/pipeline/LoopSnapshot.h"
+
+namespace microsteer::ui {
+
+class LoopPort {
+  public:
+    virtual ~LoopPort() = default;
+
+    virtual std::shared_ptr<const pipeline::LoopSnapshot> latestSnapshot() const = 0;
+
+    virtual void selectRobotAt(PixelVec point_px, double radius_px) = 0;
+    virtual void clearSelection() = 0;
+    virtual void setTarget(LabVec_um target_um) = 0;
+    // The path as drawn; the controller resamples it to its node spacing.
+    virtual void setPath(std::vector<LabVec_um> path_um) = 0;
+    virtual void clearGoal() = 0;
+    virtual void arm() = 0;
+    virtual void disarm() = 0;
+    // Coils to zero and disarm from the calling thread, at once.
+    virtual void emergencyStop() noexcept = 0;
+    // Ends the loop, zeroes the coils, joins its threads. Idempotent.
+    virtual void stop() = 0;
+};
+
+}  // namespace microsteer::ui

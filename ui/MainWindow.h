@@ -1,0 +1,81 @@
+#pragma once
+// The main window: the video view in the middle, docked panels around it, a toolbar with the
+// STOP button and the SIMULATION badge. It polls the loop's newest snapshot with a timer
+// (never more than 60 Hz), turns the view's gestures into loop commands, and stops the loop
+// when it closes.
+
+#include <QMainWindow>
+
+#include <functional>
+#include <memory>
+
+#include "LoopPort.h"
+#include "microsteer/core/OverlayScene.h"
+
+class QLabel;
+class QTimer;
+class QAction;
+class QPushButton;
+
+namespace microsteer::ui {
+
+class VideoView;
+class CurrentBars;
+class PlotsPanel;
+
+// Fills the overlay scene for a snapshot (pipeline::buildOverlayScene in the app).
+using SceneBuilder = std::function<void(const pipeline::LoopSnapshot&, OverlayScene&)>;
+
+class MainWindow : public QMainWindow {
+    Q_OBJECT
+  public:
+    MainWindow(LoopPort& loop, SceneBuilder build_scene, QWidget* parent = nullptr);
+    ~MainWindow() override;
+
+    VideoView* videoView() const { return view_; }
+    // Polls the loop once (the timer calls this; tests call it to step deterministically).
+    void refresh();
+    // How far (µm) from a robot a click still selects it.
+    void setSelectRadius_um(double radius_um) { select_radius_um_ = radius_um; }
+    QAction* emergencyStopAction() const { return stop_action_; }
+    QAction* armAction() const { return arm_action_; }
+
+  signals:
+    void closed();
+
+  protected:
+    void closeEvent(QCloseEvent* event) override;
+
+  private:
+    void buildActions();
+    void buildDocks();
+    void buildStatusBar();
+    void showSnapshot(const std::shared_ptr<const pipeline::LoopSnapshot>& snapshot);
+    void showMessage(const QString& text, bool is_error);
+    void onCursor(std::optional<PixelVec> at_px);
+    void emergencyStop();
+
+    LoopPort& loop_;
+    SceneBuilder build_scene_;
+    VideoView* view_{nullptr};
+    QTimer* poll_timer_{nullptr};
+    std::shared_ptr<const pipeline::LoopSnapshot> shown_;
+    double select_radius_um_{10.0};
+    bool estop_latched_{false};  // keeps the STOP banner up until the next Arm
+
+    QAction* stop_action_{nullptr};
+    QAction* arm_action_{nullptr};
+    QAction* disarm_action_{nullptr};
+    QLabel* badge_{nullptr};
+    QLabel* banner_{nullptr};
+    QLabel* fps_label_{nullptr};
+    QLabel* cursor_label_{nullptr};
+    QLabel* state_label_{nullptr};
+    QLabel* source_label_{nullptr};
+    QLabel* coil_status_label_{nullptr};
+    QLabel* robot_label_{nullptr};
+    CurrentBars* bars_{nullptr};
+    PlotsPanel* plots_{nullptr};
+};
+
+}  // namespace microsteer::ui
