@@ -28,6 +28,7 @@ void AdaptiveController::reset() {
     positions_.reset();
     offset_.reset();
     velocity_ = {};
+    has_initial_field_ = false;
 }
 
 void AdaptiveController::setSettings(const ControllerSettings& s) {
@@ -62,12 +63,24 @@ Vec2 AdaptiveController::fieldDirectionToward(LabVec_um aim_um) const {
     if (d.squaredNorm() <= 0.0) {
         return {1.0, 0.0};
     }
-    const double offset = offset_.hasEstimate() ? offset_.estimate_rad() : 0.0;
-    const LabVec_um b = d.normalized().rotated(offset);
+    if (!offset_.hasEstimate()) {
+        if (has_initial_field_) {
+            return initial_field_;
+        }
+        const LabVec_um b = d.normalized();
+        return {b.x, b.y};
+    }
+    const LabVec_um b = d.normalized().rotated(offset_.estimate_rad());
     return {b.x, b.y};
 }
 
 void AdaptiveController::noteField(double time_s, Vec2 direction, bool on) {
+    if (!on) {
+        has_initial_field_ = false;
+    } else if (!has_initial_field_ && !offset_.hasEstimate()) {
+        has_initial_field_ = true;
+        initial_field_ = direction;
+    }
     offset_.noteField(time_s, direction, on);
 }
 

@@ -22,7 +22,9 @@ class AdaptiveController {
     // The robot's position expected when the next field takes effect.
     LabVec_um predictedPosition_um() const;
     // Field direction (unit) that makes the robot move from the predicted position toward
-    // aim_um. Before any estimate the offset is taken as 0.
+    // aim_um. Before the first estimate the field stays where it was first switched on
+    // (toward the aim, offset taken as 0): chasing the aim would keep the field moving and
+    // every move restarts the settle time, delaying the estimate.
     Vec2 fieldDirectionToward(LabVec_um aim_um) const;
     // Record the field actually applied from time_s on (call last in a frame).
     void noteField(double time_s, Vec2 direction, bool on);
@@ -37,6 +39,8 @@ class AdaptiveController {
     VelocityEstimator positions_;
     OffsetEstimator offset_;
     VelocityEstimate velocity_{};
+    bool has_initial_field_{false};
+    Vec2 initial_field_{};
 };
 
 }  // namespace microsteer::control

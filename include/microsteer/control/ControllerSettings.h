@@ -39,7 +39,7 @@ struct ControllerSettings {
     double offset_window_s{4.0};
     // Samples whose velocity window starts less than this after a big field change are
     // excluded: the moment needs ~0.5 s at 1 mT to align with a new field direction.
-    double field_settle_s{0.45};
+    double field_settle_s{0.2};
     // A field direction change larger than this (relative to the last reference) restarts
     // the settle time.
     double field_change_threshold_rad{degToRad(20.0)};
@@ -55,9 +55,9 @@ struct ControllerSettings {
     // Drawn paths are resampled to this node spacing (after smoothing).
     double node_spacing_um{8.0};
     // Moving-average half width used to smooth a drawn path before resampling.
-    double path_smoothing_um{6.0};
+    double path_smoothing_um{3.0};
     PathFollowing path_following{PathFollowing::PurePursuit};
-    double lookahead_um{6.0};
+    double lookahead_um{3.0};
     EndOfPath end_of_path{EndOfPath::Hold};
 
     // --- planner (target goals only) ---

@@ -1,4 +1,2 @@
-microsteer_add_gtest(microsteer_control_tests
-  SOURCES PaperControllerTest.cpp
-  LIBS microsteer_control
-  LABELS unit)
+microsteer_add_gtest(microsteer_control_tests SOURCES PaperControllerTest.cpp ClosedLoopTrialsTest
+                         .cpp LIBS microsteer_control LABELS unit)

@@ -2,4 +2,6 @@
 
 #include "microsteer/control/PaperController.h"
 
-TEST(Placeholder, Builds) { EXPECT_EQ(microsteer::control::PaperController(5).window(), 5); }
+TEST(Placeholder, Builds) {
+    EXPECT_EQ(microsteer::control::PaperController(5).window(), 5);
+}
