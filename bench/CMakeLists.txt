@@ -11,3 +11,4 @@ function(microsteer_add_benchmark name)
 endfunction()
 
 microsteer_add_benchmark(bench_sim SOURCES bench_sim.cpp LIBS microsteer_sim)
+microsteer_add_benchmark(bench_camera SOURCES bench_camera.cpp LIBS microsteer_camera)

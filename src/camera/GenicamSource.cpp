@@ -44,18 +44,6 @@ gint alignDown(gint value, gint min, gint increment) {
     return min + ((value - min) / increment) * increment;
 }
 
-std::string findFakeDeviceId() {
-    arv_enable_interface("Fake");
-    arv_update_device_list();
-    const unsigned n = arv_get_n_devices();
-    for (unsigned i = 0; i < n; ++i) {
-        const char* protocol = arv_get_device_protocol(i);
-        if (protocol && std::string_view(protocol) == "Fake")
-            return arv_get_device_id(i);
-    }
-    return {};
-}
-
 std::string findFirstRealDeviceId() {
     arv_update_device_list();
     const unsigned n = arv_get_n_devices();
@@ -121,6 +109,7 @@ class GenicamSource::Impl {
             return failure("cannot start acquisition", error);
         }
         slot_.clearError();
+        slot_.discardPending();
         stop_ = false;
         thread_ = std::thread([this] { captureLoop(); });
         return {};
@@ -605,28 +594,36 @@ class GenicamSource::Impl {
 Result<std::unique_ptr<GenicamSource>> GenicamSource::open(const std::string& device_id,
                                                            const GenicamSettings& settings) {
     std::string id = device_id;
-    if (device_id == "fake") {
-        id = findFakeDeviceId();
-        if (id.empty()) {
-            return makeError(ErrorCategory::Fatal,
-                             "GenICam fake camera: Aravis did not list it after enabling its Fake "
-                             "interface (is libaravis 0.8 complete?)");
-        }
-    } else if (device_id.empty()) {
-        id = findFirstRealDeviceId();
-        if (id.empty()) {
-            return makeError(ErrorCategory::Disconnected,
-                             "GenICam: no camera found (is it connected and powered? for GigE, "
-                             "same subnet? `arv-tool-0.8` lists what Aravis sees; genicam:fake "
-                             "tries the simulated camera)");
-        }
-    }
     GErrorHolder error;
-    AravisObject<ArvCamera> camera(arv_camera_new(id.c_str(), error.out()));
-    if (!camera || error) {
-        return makeError(ErrorCategory::Disconnected,
-                         "GenICam camera '" + id + "': cannot open (" + error.message() +
-                             "); `microsteer-cli list-devices` lists the cameras Aravis sees");
+    AravisObject<ArvCamera> camera;
+    if (device_id == "fake") {
+        // Aravis's simulated camera, created directly: no bus scan, no process-wide interface
+        // switch, and each source gets its own independent instance.
+        id = "Aravis-Fake-1";
+        AravisObject<ArvDevice> device(arv_fake_device_new("1", error.out()));
+        if (device && !error)
+            camera.reset(arv_camera_new_with_device(device.get(), error.out()));
+        if (!camera || error) {
+            return makeError(ErrorCategory::Fatal,
+                             std::string("GenICam fake camera: cannot create it (") +
+                                 error.message() + "); is libaravis 0.8 complete?");
+        }
+    } else {
+        if (device_id.empty()) {
+            id = findFirstRealDeviceId();
+            if (id.empty()) {
+                return makeError(ErrorCategory::Disconnected,
+                                 "GenICam: no camera found (is it connected and powered? for "
+                                 "GigE, same subnet? `arv-tool-0.8` lists what Aravis sees; "
+                                 "genicam:fake tries the simulated camera)");
+            }
+        }
+        camera.reset(arv_camera_new(id.c_str(), error.out()));
+        if (!camera || error) {
+            return makeError(ErrorCategory::Disconnected,
+                             "GenICam camera '" + id + "': cannot open (" + error.message() +
+                                 "); `microsteer-cli list-devices` lists the cameras Aravis sees");
+        }
     }
     auto impl = std::make_unique<Impl>(id, std::move(camera), settings.buffer_count);
     std::unique_ptr<GenicamSource> source(new GenicamSource(std::move(impl)));

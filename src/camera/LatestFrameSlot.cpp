@@ -30,6 +30,11 @@ void LatestFrameSlot::clearError() {
     error_.reset();
 }
 
+void LatestFrameSlot::discardPending() {
+    std::lock_guard lock(mutex_);
+    pending_.reset();
+}
+
 Result<FramePtr> LatestFrameSlot::take(std::chrono::milliseconds timeout, const std::string& what) {
     std::unique_lock lock(mutex_);
     const bool ready = changed_.wait_for(

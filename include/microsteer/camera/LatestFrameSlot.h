@@ -22,6 +22,9 @@ class LatestFrameSlot {
     // After this, take() returns `error` (once no frame is pending) until clearError().
     void fail(Error error);
     void clearError();
+    // Forgets a pending frame without counting it (its format is obsolete after a
+    // reconfiguration).
+    void discardPending();
 
     // Waits at most `timeout` for a frame newer than the last one taken. `what` names the
     // source in the Timeout message.

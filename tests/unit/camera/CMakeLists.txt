@@ -1,0 +1,12 @@
+microsteer_add_gtest(microsteer_camera_tests
+  SOURCES
+    FrameIdUnwrapperTest.cpp
+    HardwareClockMapperTest.cpp
+    LatestFrameSlotTest.cpp
+    FileSourcesTest.cpp
+    OpenCameraSourceTest.cpp
+    GenicamSourceTest.cpp
+  LIBS microsteer_camera
+  LABELS unit
+  TIMEOUT 60)
+target_include_directories(microsteer_camera_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)

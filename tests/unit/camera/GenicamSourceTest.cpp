@@ -1,0 +1,193 @@
+// Against Aravis's built-in simulated camera (the "Fake" interface): no hardware, no network.
+
+#include "microsteer/camera/GenicamSource.h"
+
+#include <gtest/gtest.h>
+
+#include <opencv2/core.hpp>
+#include <thread>
+
+#include "microsteer/camera/GenicamDeviceInfo.h"
+
+namespace microsteer {
+namespace {
+
+using std::chrono::milliseconds;
+
+std::unique_ptr<GenicamSource> openFake(const GenicamSettings& settings = {}) {
+    auto source = GenicamSource::open("fake", settings);
+    if (!source.ok()) {
+        ADD_FAILURE() << source.error().message;
+        return nullptr;
+    }
+    return std::move(source).value();
+}
+
+TEST(GenicamSource, FakeCameraIsListed) {
+    const auto devices = listGenicamCameras(true);
+    bool found = false;
+    for (const auto& d : devices)
+        found = found || d.protocol == "Fake";
+    EXPECT_TRUE(found);
+}
+
+TEST(GenicamSource, SetsAndReadsBackExposureGainRoiAndPixelFormat) {
+    auto cam = openFake();
+    ASSERT_TRUE(cam);
+    auto exposure = cam->setExposure_us(20'000.0);
+    ASSERT_TRUE(exposure.ok()) << exposure.error().message;
+    // The fake camera stores whole microseconds.
+    EXPECT_NEAR(*exposure, 20'000.0, 1.0);
+
+    auto gain = cam->setGain_dB(3.0);
+    ASSERT_TRUE(gain.ok()) << gain.error().message;
+    EXPECT_NEAR(*gain, 3.0, 1e-6);
+
+    auto roi = cam->setRoi({16, 32, 256, 128});
+    ASSERT_TRUE(roi.ok()) << roi.error().message;
+    EXPECT_EQ(*roi, (GenicamRoi{16, 32, 256, 128}));
+
+    auto format = cam->setPixelFormat("Mono16");
+    ASSERT_TRUE(format.ok()) << format.error().message;
+    EXPECT_EQ(*format, "Mono16");
+
+    const GenicamAppliedSettings s = cam->settings();
+    EXPECT_NEAR(s.exposure_us, 20'000.0, 1.0);
+    EXPECT_NEAR(s.gain_dB, 3.0, 1e-6);
+    EXPECT_EQ(s.roi, (GenicamRoi{16, 32, 256, 128}));
+    EXPECT_EQ(s.pixel_format, "Mono16");
+
+    // Streaming restarted with the new payload: 16-bit frames of the new size.
+    auto frame = cam->grab(milliseconds(3000));
+    ASSERT_TRUE(frame.ok()) << frame.error().message;
+    EXPECT_EQ((*frame)->image.type(), CV_16UC1);
+    EXPECT_EQ((*frame)->image.size(), cv::Size(256, 128));
+}
+
+TEST(GenicamSource, BayerIsConvertedToBgr) {
+    GenicamSettings settings;
+    settings.pixel_format = "BayerRG8";
+    settings.roi = GenicamRoi{0, 0, 64, 64};
+    auto cam = openFake(settings);
+    ASSERT_TRUE(cam);
+    auto frame = cam->grab(milliseconds(3000));
+    ASSERT_TRUE(frame.ok()) << frame.error().message;
+    EXPECT_EQ((*frame)->image.type(), CV_8UC3);
+    EXPECT_EQ((*frame)->image.size(), cv::Size(64, 64));
+}
+
+TEST(GenicamSource, BinningWhereOffered) {
+    auto cam = openFake();
+    ASSERT_TRUE(cam);
+    auto binning = cam->setBinning(2);
+    ASSERT_TRUE(binning.ok()) << binning.error().message;
+    EXPECT_EQ(*binning, 2);
+    EXPECT_EQ(cam->settings().binning_x, 2);
+}
+
+TEST(GenicamSource, Streams200FramesWithIncreasingIdsAndTimestamps) {
+    GenicamSettings settings;
+    settings.roi = GenicamRoi{0, 0, 128, 128};
+    settings.frame_rate_fps = 250.0;  // 200 frames in under a second
+    auto cam = openFake(settings);
+    ASSERT_TRUE(cam);
+    FramePtr previous;
+    for (int i = 0; i < 200; ++i) {
+        auto frame = cam->grab(milliseconds(3000));
+        ASSERT_TRUE(frame.ok()) << "frame " << i << ": " << frame.error().message;
+        const Frame& f = **frame;
+        EXPECT_EQ(f.image.size(), cv::Size(128, 128));
+        // The mapped exposure time can never be later than the arrival it is derived from.
+        EXPECT_LE(f.capture_time, f.arrival_time);
+        if (previous) {
+            EXPECT_GT(f.sequence, previous->sequence);
+            EXPECT_GT(f.capture_time, previous->capture_time);
+            EXPECT_GT(f.arrival_time, previous->arrival_time);
+            EXPECT_GT(f.source_time_s, previous->source_time_s);
+        }
+        previous = *frame;
+    }
+}
+
+TEST(GenicamSource, SlowConsumerGetsTheNewestFrameAndDropsAreCounted) {
+    GenicamSettings settings;
+    settings.roi = GenicamRoi{0, 0, 64, 64};
+    settings.frame_rate_fps = 200.0;
+    auto cam = openFake(settings);
+    ASSERT_TRUE(cam);
+    auto first = cam->grab(milliseconds(3000));
+    ASSERT_TRUE(first.ok()) << first.error().message;
+    constexpr int kGrabs = 5;
+    FramePtr last = *first;
+    for (int i = 0; i < kGrabs; ++i) {
+        // 100 ms at 200 fps is ~20 frames: a FIFO would hand us the very next one.
+        std::this_thread::sleep_for(milliseconds(100));
+        auto frame = cam->grab(milliseconds(3000));
+        ASSERT_TRUE(frame.ok()) << frame.error().message;
+        // Generous: even a heavily loaded machine makes more than 3 frames in 100 ms at 200 fps.
+        EXPECT_GT((*frame)->sequence, last->sequence + 3);
+        last = *frame;
+    }
+    const std::uint64_t skipped = last->sequence - (*first)->sequence - kGrabs;
+    // Every frame we did not receive between the first and the last is counted as dropped.
+    EXPECT_GE(cam->droppedFrames(), skipped);
+}
+
+TEST(GenicamSource, UnknownFeatureNamesIt) {
+    auto cam = openFake();
+    ASSERT_TRUE(cam);
+    auto r = cam->setFeature("NoSuchFeatureXyz", 1.0);
+    ASSERT_FALSE(r.ok());
+    EXPECT_EQ(r.error().category, ErrorCategory::InvalidArgument);
+    EXPECT_NE(r.error().message.find("NoSuchFeatureXyz"), std::string::npos);
+}
+
+TEST(GenicamSource, OutOfRangeValuesNameTheFeatureAndRange) {
+    auto cam = openFake();
+    ASSERT_TRUE(cam);
+    const double before = cam->settings().exposure_us;
+    auto exposure = cam->setExposure_us(1e12);
+    ASSERT_FALSE(exposure.ok());
+    EXPECT_EQ(exposure.error().category, ErrorCategory::InvalidArgument);
+    EXPECT_NE(exposure.error().message.find("ExposureTime"), std::string::npos);
+    EXPECT_NE(exposure.error().message.find("out of range ["), std::string::npos)
+        << exposure.error().message;
+    EXPECT_DOUBLE_EQ(cam->settings().exposure_us, before);  // nothing was written
+
+    auto gain = cam->setGain_dB(-50.0);
+    ASSERT_FALSE(gain.ok());
+    EXPECT_NE(gain.error().message.find("Gain"), std::string::npos);
+
+    auto roi = cam->setRoi({0, 0, 100'000, 64});
+    ASSERT_FALSE(roi.ok());
+    EXPECT_NE(roi.error().message.find("Width"), std::string::npos);
+
+    auto generic = cam->setFeature("ExposureTime", -1.0);
+    ASSERT_FALSE(generic.ok());
+    EXPECT_NE(generic.error().message.find("ExposureTime"), std::string::npos);
+
+    auto format = cam->setPixelFormat("YUV422_8");
+    ASSERT_FALSE(format.ok());
+    EXPECT_NE(format.error().message.find("Mono8"), std::string::npos);  // lists what it offers
+
+    // The source still streams after refused settings.
+    EXPECT_TRUE(cam->grab(milliseconds(3000)).ok());
+}
+
+TEST(GenicamSource, DeviceThatDoesNotExistIsAnErrorNamingIt) {
+    auto source = GenicamSource::open("NoVendor-NoModel-000000");
+    ASSERT_FALSE(source.ok());
+    EXPECT_EQ(source.error().category, ErrorCategory::Disconnected);
+    EXPECT_NE(source.error().message.find("NoVendor-NoModel-000000"), std::string::npos);
+}
+
+TEST(GenicamSource, CanBeReopenedAfterClosing) {
+    for (int round = 0; round < 2; ++round) {
+        auto cam = openFake();
+        ASSERT_TRUE(cam);
+        EXPECT_TRUE(cam->grab(milliseconds(3000)).ok()) << "round " << round;
+    }
+}
+
+}  // namespace
+}  // namespace microsteer
