@@ -24,9 +24,25 @@ function(microsteer_add_gtest name)
     PROPERTIES TIMEOUT ${T_TIMEOUT} LABELS "${T_LABELS}")
 endfunction()
 
+# While several people work in one tree, a developer may configure only some test folders
+# (e.g. -DMICROSTEER_TEST_FOLDERS="unit/pipeline;integration/closed_loop"). Empty: all.
+set(MICROSTEER_TEST_FOLDERS "" CACHE STRING "Only these test folders (empty: every folder)")
+
+function(microsteer_wants_tests folder result)
+  if(NOT MICROSTEER_TEST_FOLDERS)
+    set(${result} TRUE PARENT_SCOPE)
+  elseif(folder IN_LIST MICROSTEER_TEST_FOLDERS)
+    set(${result} TRUE PARENT_SCOPE)
+  else()
+    set(${result} FALSE PARENT_SCOPE)
+  endif()
+endfunction()
+
 file(GLOB test_parts LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/unit/*)
 foreach(dir ${test_parts})
-  if(EXISTS ${dir}/CMakeLists.txt)
+  get_filename_component(part ${dir} NAME)
+  microsteer_wants_tests(unit/${part} wanted)
+  if(wanted AND EXISTS ${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
 endforeach()

@@ -2,7 +2,9 @@
 # amplifier emulator over a real pseudo-terminal. One folder per subject.
 file(GLOB integration_parts LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir ${integration_parts})
-  if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt)
+  get_filename_component(part ${dir} NAME)
+  microsteer_wants_tests(integration/${part} wanted)
+  if(wanted AND IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
 endforeach()
