@@ -2,7 +2,12 @@
 add_executable(microsteer-cli
   main.cpp
   ArgParser.cpp
+  DetectCommand.cpp
+  RunCommand.cpp
+  SessionOptions.cpp
+  TrialsCommand.cpp
   CalibrateCoilsCommand.cpp
 )
 target_link_libraries(microsteer-cli PRIVATE microsteer_pipeline)
+target_link_libraries(microsteer-cli PRIVATE microsteer_vision opencv_imgcodecs opencv_videoio)
 microsteer_target_defaults(microsteer-cli)

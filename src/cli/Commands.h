@@ -12,6 +12,9 @@ namespace microsteer::cli {
 using CommandArgs = std::vector<std::string>;
 
 // (one line per command, added with the command's file)
+int detectCommand(const CommandArgs& args, std::ostream& out, std::ostream& err);
+int runCommand(const CommandArgs& args, std::ostream& out, std::ostream& err);
+int trialsCommand(const CommandArgs& args, std::ostream& out, std::ostream& err);
 int calibrateCoilsCommand(const CommandArgs& args, std::ostream& out, std::ostream& err);
 
 }  // namespace microsteer::cli

@@ -19,15 +19,23 @@ struct Command {
 };
 
 // Add a line here for every command of Commands.h.
-constexpr std::array<Command, 1> kCommands{{
+constexpr std::array<Command, 4> kCommands{{
+    {"detect", "find and link particles in a video or image sequence (CSV out)",
+     microsteer::cli::detectCommand},
+    {"run", "run the closed loop headless on a source and coils; print statistics",
+     microsteer::cli::runCommand},
+    {"trials", "closed-loop trials in the simulated world, summarised in one table",
+     microsteer::cli::trialsCommand},
     {"calibrate-coils", "fit the coil actuation matrix from Hall-probe measurements (CSV -> JSON)",
      microsteer::cli::calibrateCoilsCommand},
 }};
 
 void printUsage(std::ostream& out) {
-    out << "usage: microsteer-cli <command> [flags]   (microsteer-cli <command> --help for its flags)\n\n"
+    out << "usage: microsteer-cli <command> [flags]   (microsteer-cli <command> --help for its "
+           "flags)\n\n"
            "commands:\n";
-    for (const Command& c : kCommands) out << "  " << c.name << "\n      " << c.summary << "\n";
+    for (const Command& c : kCommands)
+        out << "  " << c.name << "\n      " << c.summary << "\n";
 }
 
 }  // namespace
@@ -43,7 +51,8 @@ int main(int argc, char** argv) {
         return 0;
     }
     for (const Command& c : kCommands) {
-        if (c.name != name) continue;
+        if (c.name != name)
+            continue;
         const CommandArgs args(argv + 2, argv + argc);
         try {
             return c.run(args, std::cout, std::cerr);
@@ -55,6 +64,7 @@ int main(int argc, char** argv) {
             return 1;
         }
     }
-    std::cerr << "microsteer-cli: unknown command '" << name << "' (microsteer-cli --help lists them)\n";
+    std::cerr << "microsteer-cli: unknown command '" << name
+              << "' (microsteer-cli --help lists them)\n";
     return 2;
 }

@@ -1,0 +1,96 @@
+#include "SessionOptions.h"
+
+#include <charconv>
+#include <fstream>
+
+#include "microsteer/pipeline/SettingsJson.h"
+
+namespace microsteer::cli {
+
+void addDeviceOptions(ArgParser& parser) {
+    parser.option("config", "FILE", "settings JSON (as the GUI's Session > Export writes)")
+        .option("source", "SPEC",
+                "frame source: sim | opencv:N | opencv:PIPELINE | file:PATH | images:PATTERN | "
+                "genicam:ID | genicam:fake",
+                "sim")
+        .option("coils", "SPEC", "coil driver: sim | tty:PATH | usb:VID:PID[:SERIAL]", "sim")
+        .option("protocol", "NAME", "amplifier protocol for tty/usb: v1 | serialtransfer", "v1")
+        .option("baud", "N", "serial baud rate for tty coils", "115200")
+        .option("um-per-px", "X",
+                "micrometres per pixel of a real camera (the simulator knows its own)")
+        .option("fps", "F", "frame rate: the simulated camera's, or an image sequence's timestamps")
+        .option("seed", "N", "seed of the simulated world (same seed, same run)");
+}
+
+pipeline::PipelineSettings settingsFromOptions(const ArgParser& p) {
+    pipeline::PipelineSettings s;
+    if (const auto config = p.find("config")) {
+        Result<pipeline::PipelineSettings> loaded = pipeline::settingsFromJsonFile(*config);
+        if (!loaded)
+            throw UsageError("--config: " + loaded.error().message);
+        s = loaded.value();
+    }
+    if (p.given("source") || !p.given("config"))
+        s.source.spec = p.get("source");
+    if (p.given("coils") || !p.given("config"))
+        s.coils.spec = p.get("coils");
+    if (p.given("protocol"))
+        s.coils.protocol = p.get("protocol");
+    if (s.coils.protocol != "v1" && s.coils.protocol != "serialtransfer")
+        throw UsageError("--protocol must be v1 or serialtransfer, got '" + s.coils.protocol + "'");
+    if (p.given("baud")) {
+        const long long baud = p.getInt("baud");
+        if (baud <= 0 || baud > 10'000'000)
+            throw UsageError("--baud must be a positive baud rate");
+        s.coils.baud = static_cast<int>(baud);
+    }
+    if (p.given("um-per-px")) {
+        s.source.um_per_px = p.getDouble("um-per-px");
+        if (s.source.um_per_px <= 0.0)
+            throw UsageError("--um-per-px must be positive");
+    }
+    if (p.given("fps")) {
+        const double fps = p.getDouble("fps");
+        if (fps <= 0.0 || fps > 10'000.0)
+            throw UsageError("--fps must be in (0, 10000]");
+        s.source.fps = fps;
+        s.simulation.fps = fps;
+    }
+    if (p.given("seed")) {
+        const long long seed = p.getInt("seed");
+        if (seed < 0)
+            throw UsageError("--seed must be a non-negative whole number");
+        s.simulation.seed = static_cast<std::uint64_t>(seed);
+    }
+    return s;
+}
+
+std::vector<ImageMicrons> readPathFile(const std::string& path) {
+    std::ifstream in(path);
+    if (!in)
+        throw UsageError("--path: cannot open '" + path + "'");
+    std::vector<ImageMicrons> points;
+    std::string line;
+    int number = 0;
+    while (std::getline(in, line)) {
+        ++number;
+        if (const auto hash = line.find('#'); hash != std::string::npos)
+            line.erase(hash);
+        if (line.find_first_not_of(" \t\r") == std::string::npos)
+            continue;
+        try {
+            const auto [x, y] = parsePair(line, "point");
+            points.push_back(ImageMicrons{x, y});
+        } catch (const UsageError&) {
+            if (points.empty() && number == 1)
+                continue;  // a header line such as "x_um,y_um"
+            throw UsageError("--path " + path + ":" + std::to_string(number) +
+                             ": expected 'x_um,y_um', got '" + line + "'");
+        }
+    }
+    if (points.size() < 2)
+        throw UsageError("--path " + path + ": needs at least two points");
+    return points;
+}
+
+}  // namespace microsteer::cli

@@ -1,0 +1,196 @@
+// microsteer-cli trials: whole closed loops in the simulated world, summarised in one table.
+
+#include <atomic>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include "ArgParser.h"
+#include "Commands.h"
+#include "microsteer/pipeline/TrialHarness.h"
+
+namespace microsteer::cli {
+
+namespace {
+
+using pipeline::TrialConfig;
+using pipeline::TrialResult;
+using pipeline::TrialSummary;
+using pipeline::TrialTask;
+
+nlohmann::json orNull(const std::optional<double>& v) {
+    return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
+
+std::string cell(const std::optional<double>& v, int precision) {
+    if (!v)
+        return "n/a";
+    std::ostringstream s;
+    s << std::fixed << std::setprecision(precision) << *v;
+    return s.str();
+}
+
+void writeCsv(const std::string& path, const std::vector<TrialResult>& results) {
+    std::ofstream csv(path);
+    if (!csv)
+        throw std::runtime_error("--csv '" + path + "': cannot create the file");
+    csv << "trial,seed,success,failure,straight_line_s,arrival_s,time_ratio,hold_radius_um,"
+           "path_rms_um,true_offset_deg,offset_estimate_deg,latency_ms_median,latency_ms_p99,"
+           "frames\n";
+    for (const TrialResult& r : results) {
+        csv << r.index << ',' << r.seed << ',' << (r.success ? 1 : 0) << ",\"" << r.failure << "\","
+            << r.straight_line_s << ',' << r.arrival_s << ',' << r.time_ratio << ','
+            << r.hold_radius_um << ',' << r.path_rms_um << ',' << r.true_offset_deg << ','
+            << r.final_offset_estimate_deg << ',' << r.latency_ms_median << ',' << r.latency_ms_p99
+            << ',' << r.frames << '\n';
+    }
+    if (!csv)
+        throw std::runtime_error("--csv '" + path + "': write failed (disk full?)");
+}
+
+}  // namespace
+
+int trialsCommand(const CommandArgs& args, std::ostream& out, std::ostream& err) {
+    ArgParser p("trials",
+                "Runs whole closed loops in the simulated world as fast as the CPU allows,\n"
+                "through the real tracker (never ground truth), and prints one summary table.\n"
+                "Task 'target': reach a point --distance-um away, then hold for 10 s.\n"
+                "Task 'path': follow a drawn-like S curve spanning 150 um. See docs/control.md.");
+    p.option("task", "target|path", "which task", "target")
+        .option("controller", "paper|adaptive", "which controller", "adaptive")
+        .option("trials", "N", "number of trials", "10")
+        .option("seed", "S", "seed of the first trial (trial i uses S+i)", "1")
+        .option("speed-um-s", "V", "robot self-propulsion speed", "8")
+        .option("offset-drift-deg-min", "D", "rms drift rate of the hidden magnetic offset", "0")
+        .option("noise-scale", "K", "camera noise, times the default", "1")
+        .option("fps", "F", "camera frame rate", "30")
+        .option("latency-ms", "L", "extra actuation latency of the coils", "0")
+        .option("distractors", "M", "other particles in view", "6")
+        .option("distance-um", "R", "target task: distance to the target", "150")
+        .option("jobs", "J", "trials run in parallel", "1")
+        .option("csv", "FILE", "write one row per trial")
+        .flag("json", "print the summary as one JSON object instead of the table");
+    if (!p.parse(args, out))
+        return 0;
+
+    TrialConfig config;
+    const std::string task = p.get("task");
+    if (task == "target")
+        config.task = TrialTask::Target;
+    else if (task == "path")
+        config.task = TrialTask::Path;
+    else
+        throw UsageError("trials: --task must be target or path, got '" + task + "'");
+    const std::string mode = p.get("controller");
+    if (mode == "paper")
+        config.mode = control::ControllerMode::Paper;
+    else if (mode == "adaptive")
+        config.mode = control::ControllerMode::Adaptive;
+    else
+        throw UsageError("trials: --controller must be paper or adaptive, got '" + mode + "'");
+    const long long trials = p.getInt("trials");
+    if (trials <= 0 || trials > 100000)
+        throw UsageError("trials: --trials must be in 1..100000");
+    config.trials = static_cast<int>(trials);
+    const long long seed = p.getInt("seed");
+    if (seed < 0)
+        throw UsageError("trials: --seed must be non-negative");
+    config.seed = static_cast<std::uint64_t>(seed);
+    auto positive = [&](const char* name) {
+        const double v = p.getDouble(name);
+        if (v <= 0.0)
+            throw UsageError(std::string("trials: --") + name + " must be positive");
+        return v;
+    };
+    auto nonNegative = [&](const char* name) {
+        const double v = p.getDouble(name);
+        if (v < 0.0)
+            throw UsageError(std::string("trials: --") + name + " must be >= 0");
+        return v;
+    };
+    config.speed_um_s = positive("speed-um-s");
+    config.offset_drift_deg_per_min = nonNegative("offset-drift-deg-min");
+    config.noise_scale = nonNegative("noise-scale");
+    config.fps = positive("fps");
+    config.latency_ms = nonNegative("latency-ms");
+    const long long distractors = p.getInt("distractors");
+    if (distractors < 0 || distractors > 200)
+        throw UsageError("trials: --distractors must be in 0..200");
+    config.distractors = static_cast<int>(distractors);
+    config.distance_um = positive("distance-um");
+    const long long jobs = p.getInt("jobs");
+    if (jobs < 1 || jobs > 64)
+        throw UsageError("trials: --jobs must be in 1..64");
+
+    std::vector<TrialResult> results(static_cast<std::size_t>(config.trials));
+    std::vector<double> latencies;
+    std::mutex latencies_mutex;
+    std::atomic<int> next{0};
+    std::string failure;
+    std::mutex failure_mutex;
+    auto worker = [&] {
+        std::vector<double> mine;
+        for (int i = next++; i < config.trials; i = next++) {
+            try {
+                results[static_cast<std::size_t>(i)] = pipeline::runTrial(config, i, mine);
+            } catch (const std::exception& e) {
+                std::lock_guard lock(failure_mutex);
+                failure = e.what();
+                next = config.trials;
+            }
+        }
+        std::lock_guard lock(latencies_mutex);
+        latencies.insert(latencies.end(), mine.begin(), mine.end());
+    };
+    std::vector<std::thread> pool;
+    for (long long j = 0; j < jobs; ++j)
+        pool.emplace_back(worker);
+    for (std::thread& t : pool)
+        t.join();
+    if (!failure.empty()) {
+        err << "microsteer-cli trials: " << failure << "\n";
+        return 1;
+    }
+    if (p.given("csv"))
+        writeCsv(p.get("csv"), results);
+    const TrialSummary s = pipeline::summarize(config, results, latencies);
+
+    if (p.given("json")) {
+        nlohmann::json j;
+        j["task"] = task;
+        j["controller"] = mode;
+        j["trials"] = s.trials;
+        j["success_rate"] = s.success_rate;
+        j["time_ratio_median"] = orNull(s.time_ratio_median);
+        j["time_ratio_p90"] = orNull(s.time_ratio_p90);
+        j["hold_radius_um_median"] = orNull(s.hold_radius_um_median);
+        j["path_rms_um"] = orNull(s.path_rms_um);
+        j["path_completion_s_median"] = orNull(s.path_completion_s_median);
+        j["latency_ms_median"] = s.latency_ms_median;
+        j["latency_ms_p99"] = s.latency_ms_p99;
+        out << j.dump() << "\n";
+        return 0;
+    }
+    out << "task " << task << ", controller " << mode << ", " << s.trials << " trials, seed "
+        << config.seed << "\n";
+    out << std::left << std::setw(34) << "success rate" << cell(s.success_rate * 100.0, 1) << " %\n"
+        << std::setw(34) << "time / straight-line, median" << cell(s.time_ratio_median, 3) << "\n"
+        << std::setw(34) << "time / straight-line, p90" << cell(s.time_ratio_p90, 3) << "\n"
+        << std::setw(34) << "holding radius um, median" << cell(s.hold_radius_um_median, 2) << "\n"
+        << std::setw(34) << "path RMS cross-track um" << cell(s.path_rms_um, 2) << "\n"
+        << std::setw(34) << "path completion s, median" << cell(s.path_completion_s_median, 1)
+        << "\n"
+        << std::setw(34) << "loop latency ms, median" << cell(s.latency_ms_median, 3) << "\n"
+        << std::setw(34) << "loop latency ms, p99" << cell(s.latency_ms_p99, 3) << "\n";
+    for (const TrialResult& r : results) {
+        if (!r.success)
+            out << "  trial " << r.index << " (seed " << r.seed << "): " << r.failure << "\n";
+    }
+    return 0;
+}
+
+}  // namespace microsteer::cli

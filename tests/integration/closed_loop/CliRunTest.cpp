@@ -1,0 +1,94 @@
+// microsteer-cli as a process: flags, errors and exit codes.
+
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace {
+
+struct Outcome {
+    int status{-1};
+    std::string output;  // stdout and stderr
+};
+
+Outcome runCli(const std::string& arguments) {
+    const std::string command = std::string(MICROSTEER_CLI_PATH) + " " + arguments + " 2>&1";
+    Outcome o;
+    FILE* pipe = popen(command.c_str(), "r");
+    if (!pipe)
+        return o;
+    std::array<char, 4096> buffer{};
+    while (fgets(buffer.data(), buffer.size(), pipe))
+        o.output += buffer.data();
+    const int raw = pclose(pipe);
+    o.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+    return o;
+}
+
+TEST(CliRun, RunsTheSimulatedMicroscopeAndPrintsStatistics) {
+    const Outcome o = runCli("run --source sim --frames 20 --seed 3");
+    EXPECT_EQ(o.status, 0) << o.output;
+    EXPECT_NE(o.output.find("frames: 20"), std::string::npos) << o.output;
+    EXPECT_NE(o.output.find("achieved fps"), std::string::npos);
+    EXPECT_NE(o.output.find("dropped frames: 0"), std::string::npos);
+}
+
+TEST(CliRun, AScriptedSessionSelectsTargetsAndArms) {
+    // The robot starts at the centre of the 1280x1024 view; the target is 40 um to its right.
+    const Outcome o =
+        runCli("run --frames 150 --seed 4 --select 639.5,511.5 --target 260.7,176.4 --arm");
+    EXPECT_EQ(o.status, 0) << o.output;
+    EXPECT_NE(o.output.find("robot: tracking"), std::string::npos) << o.output;
+    EXPECT_NE(o.output.find("field: on"), std::string::npos) << o.output;
+}
+
+TEST(CliRun, WritesTheFramesItProcessed) {
+    const auto path = std::filesystem::temp_directory_path() / "microsteer_cli_frames.avi";
+    std::filesystem::remove(path);
+    const Outcome o = runCli("run --frames 12 --write-frames " + path.string());
+    EXPECT_EQ(o.status, 0) << o.output;
+    ASSERT_TRUE(std::filesystem::exists(path));
+    EXPECT_GT(std::filesystem::file_size(path), 10000u);
+    std::filesystem::remove(path);
+}
+
+TEST(CliRun, BadFlagsAndValuesAreOneLineErrorsWithStatusTwo) {
+    for (const char* args :
+         {"run --frobnicate", "run --frames ten", "run --frames -3", "run --controller fast",
+          "run --select 1", "nosuchcommand", "trials --task swim", "trials --trials 0"}) {
+        const Outcome o = runCli(args);
+        EXPECT_EQ(o.status, 2) << args << ": " << o.output;
+        EXPECT_EQ(std::count(o.output.begin(), o.output.end(), '\n'), 1)
+            << args << ": " << o.output;
+    }
+}
+
+TEST(CliRun, AMissingSourceIsNamedWithStatusOne) {
+    const Outcome o = runCli("run --source file:/nonexistent/run.avi --frames 5");
+    EXPECT_EQ(o.status, 1) << o.output;
+    EXPECT_NE(o.output.find("/nonexistent/run.avi"), std::string::npos) << o.output;
+}
+
+TEST(CliRun, HelpDocumentsEveryFlag) {
+    const Outcome o = runCli("run --help");
+    EXPECT_EQ(o.status, 0);
+    for (const char* flag : {"--source", "--frames", "--duration", "--seed", "--write-frames",
+                             "--select", "--target", "--path", "--controller", "--arm", "--coils"})
+        EXPECT_NE(o.output.find(flag), std::string::npos) << flag;
+}
+
+TEST(CliTrials, JsonSummaryHasTheDocumentedKeys) {
+    const Outcome o = runCli("trials --task target --trials 1 --seed 7 --distance-um 40 --json");
+    ASSERT_EQ(o.status, 0) << o.output;
+    for (const char* key : {"\"success_rate\"", "\"time_ratio_median\"", "\"time_ratio_p90\"",
+                            "\"hold_radius_um_median\"", "\"path_rms_um\":null",
+                            "\"latency_ms_median\"", "\"latency_ms_p99\""})
+        EXPECT_NE(o.output.find(key), std::string::npos) << key << " in " << o.output;
+}
+
+}  // namespace

@@ -1,0 +1,144 @@
+// Whole loops on the simulated world: the robot goes where it is sent; the threaded loop
+// starts, steers and stops with the coils at zero.
+
+#include <gtest/gtest.h>
+
+#include <thread>
+
+#include "microsteer/pipeline/ClosedLoop.h"
+#include "microsteer/pipeline/LockstepRunner.h"
+#include "microsteer/sim/World.h"
+
+namespace microsteer::pipeline {
+namespace {
+
+PipelineSettings quietWorld(std::uint64_t seed) {
+    PipelineSettings s;
+    s.simulation.seed = seed;
+    s.simulation.distractor_count = 2;
+    return s;
+}
+
+TEST(ClosedLoopOnTheSimulatedWorld, TheSelectedRobotReachesAClickedTarget) {
+    const PipelineSettings settings = quietWorld(11);
+    Result<Devices> devices = openDevices(settings);
+    ASSERT_TRUE(devices.ok()) << devices.error().message;
+    const ImageToLab image_to_lab = devices->image_to_lab;
+    LockstepRunner runner(std::move(devices.value()), settings);
+    ASSERT_TRUE(runner.step().ok());
+    const LabVec_um start = runner.lastFrame()->ground_truth->particles.front().position_um;
+    const LabVec_um target = start + LabVec_um{-45.0, 40.0};  // 60 um away
+    runner.post(SelectRobotAt{image_to_lab.toPixels(start), 20.0});
+    runner.post(SetTarget{target});
+    runner.post(Arm{});
+    // 60 um at 8 um/s is 7.5 s in a straight line; allow three times that.
+    const int max_frames = static_cast<int>(3.0 * 7.5 * settings.simulation.fps);
+    double closest_um = 1e9;
+    for (int i = 0; i < max_frames && closest_um > 5.0; ++i) {
+        ASSERT_TRUE(runner.step().ok());
+        const LabVec_um robot = runner.lastFrame()->ground_truth->particles.front().position_um;
+        closest_um = std::min(closest_um, (robot - target).norm());
+    }
+    EXPECT_LE(closest_um, 5.0) << "the robot never came within 5 um of the target";
+    EXPECT_TRUE(runner.telemetry().field_on);
+    EXPECT_EQ(runner.telemetry().track_state, RobotTrackState::Tracking);
+}
+
+TEST(ClosedLoopOnTheSimulatedWorld, WithoutArmingTheFieldStaysOffAndTheRobotDrifts) {
+    const PipelineSettings settings = quietWorld(12);
+    Result<Devices> devices = openDevices(settings);
+    ASSERT_TRUE(devices.ok());
+    std::shared_ptr<sim::World> world = devices->world;
+    const ImageToLab image_to_lab = devices->image_to_lab;
+    LockstepRunner runner(std::move(devices.value()), settings);
+    ASSERT_TRUE(runner.step().ok());
+    const LabVec_um start = runner.lastFrame()->ground_truth->particles.front().position_um;
+    runner.post(SelectRobotAt{image_to_lab.toPixels(start), 20.0});
+    runner.post(SetTarget{start + LabVec_um{50.0, 0.0}});
+    for (int i = 0; i < 60; ++i)
+        ASSERT_TRUE(runner.step().ok());
+    EXPECT_FALSE(runner.telemetry().field_on);
+    EXPECT_EQ(runner.telemetry().field_off_reason, FieldOffReason::NotArmed);
+    const FieldVector_mT b = world->field_mT();
+    EXPECT_EQ(b.x, 0.0);
+    EXPECT_EQ(b.y, 0.0);
+}
+
+TEST(ClosedLoopOnTheSimulatedWorld, TheThreadedLoopSteersInRealTimeAndStopsAtZero) {
+    PipelineSettings settings = quietWorld(13);
+    settings.simulation.realtime = true;
+    Result<Devices> devices = openDevices(settings);
+    ASSERT_TRUE(devices.ok());
+    std::shared_ptr<sim::World> world = devices->world;
+    const ImageToLab image_to_lab = devices->image_to_lab;
+    const LabVec_um start = settings.simulation.imageToLab().toLab(PixelVec{
+        (settings.simulation.width_px - 1) / 2.0, (settings.simulation.height_px - 1) / 2.0});
+    ClosedLoop loop(std::move(devices.value()), settings);
+    std::atomic<int> observed{0};
+    loop.setFrameObserver([&](const std::shared_ptr<const LoopSnapshot>&) { ++observed; });
+    loop.post(SelectRobotAt{image_to_lab.toPixels(start), 30.0});
+    loop.post(SetTarget{start + LabVec_um{60.0, 0.0}});
+    loop.post(Arm{});
+    loop.start();
+    // Wait (bounded) until the loop has steered for a while.
+    const SteadyTime give_up = SteadyClock::now() + std::chrono::seconds(20);
+    std::shared_ptr<const LoopSnapshot> s;
+    while (SteadyClock::now() < give_up) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        s = loop.latestSnapshot();
+        if (s && s->statistics.frames_processed >= 30 && s->telemetry.field_on)
+            break;
+    }
+    ASSERT_TRUE(s);
+    EXPECT_TRUE(s->telemetry.field_on) << toString(s->telemetry.field_off_reason);
+    EXPECT_TRUE(s->simulation);
+    EXPECT_GT(observed.load(), 0);
+    loop.stop();
+    EXPECT_FALSE(loop.running());
+    // After stop the world sees zero current: let its lag settle and look at the field.
+    world->advance(0.2);
+    const FieldVector_mT b = world->field_mT();
+    EXPECT_NEAR(b.x, 0.0, 1e-9);
+    EXPECT_NEAR(b.y, 0.0, 1e-9);
+}
+
+TEST(ClosedLoopOnTheSimulatedWorld, EmergencyStopFromAnotherThreadZeroesTheField) {
+    PipelineSettings settings = quietWorld(14);
+    settings.simulation.realtime = true;
+    Result<Devices> devices = openDevices(settings);
+    ASSERT_TRUE(devices.ok());
+    std::shared_ptr<sim::World> world = devices->world;
+    const ImageToLab image_to_lab = devices->image_to_lab;
+    const LabVec_um start = settings.simulation.imageToLab().toLab(PixelVec{
+        (settings.simulation.width_px - 1) / 2.0, (settings.simulation.height_px - 1) / 2.0});
+    ClosedLoop loop(std::move(devices.value()), settings);
+    loop.post(SelectRobotAt{image_to_lab.toPixels(start), 30.0});
+    loop.post(SetTarget{start + LabVec_um{60.0, 0.0}});
+    loop.post(Arm{});
+    loop.start();
+    const SteadyTime give_up = SteadyClock::now() + std::chrono::seconds(20);
+    while (SteadyClock::now() < give_up) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        auto s = loop.latestSnapshot();
+        if (s && s->telemetry.field_on)
+            break;
+    }
+    std::thread([&] { loop.emergencyStop(); }).join();
+    // Within a few frames every snapshot says the field is off because of the stop.
+    std::shared_ptr<const LoopSnapshot> s;
+    const SteadyTime until = SteadyClock::now() + std::chrono::seconds(5);
+    while (SteadyClock::now() < until) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        s = loop.latestSnapshot();
+        if (s && s->telemetry.field_off_reason == FieldOffReason::EmergencyStop)
+            break;
+    }
+    ASSERT_TRUE(s);
+    EXPECT_FALSE(s->telemetry.field_on);
+    EXPECT_EQ(s->telemetry.field_off_reason, FieldOffReason::EmergencyStop);
+    EXPECT_FALSE(s->telemetry.armed);
+    loop.stop();
+}
+
+}  // namespace
+}  // namespace microsteer::pipeline

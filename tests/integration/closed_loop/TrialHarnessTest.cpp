@@ -1,0 +1,56 @@
+// A small, seeded version of the trial harness. The 100-trial figures in
+// docs/performance.md come from `microsteer-cli trials`, not from here.
+
+#include "microsteer/pipeline/TrialHarness.h"
+
+#include <gtest/gtest.h>
+
+namespace microsteer::pipeline {
+namespace {
+
+TEST(TrialHarness, AdaptiveReachesTargetsWithinThreeTimesTheStraightLineTime) {
+    TrialConfig config;
+    config.task = TrialTask::Target;
+    config.mode = control::ControllerMode::Adaptive;
+    config.seed = 100;
+    config.hold_s = 4.0;
+    std::vector<TrialResult> results;
+    std::vector<double> latencies;
+    for (int i = 0; i < 3; ++i)
+        results.push_back(runTrial(config, i, latencies));
+    const TrialSummary s = summarize(config, results, latencies);
+    for (const TrialResult& r : results)
+        EXPECT_TRUE(r.success) << "trial " << r.index << ": " << r.failure;
+    EXPECT_EQ(s.success_rate, 1.0);
+    ASSERT_TRUE(s.time_ratio_median);
+    // The target for 100 trials is a median of 1.2x; three trials get some slack.
+    EXPECT_LE(*s.time_ratio_median, 1.5);
+    ASSERT_TRUE(s.hold_radius_um_median);
+    EXPECT_LE(*s.hold_radius_um_median, 8.0);
+    EXPECT_GT(latencies.size(), 100u);
+}
+
+TEST(TrialHarness, AdaptiveFollowsAnSCurveCloserThanThePaperMode) {
+    TrialConfig config;
+    config.task = TrialTask::Path;
+    config.seed = 200;
+    std::vector<double> latencies;
+    config.mode = control::ControllerMode::Adaptive;
+    const TrialResult adaptive = runTrial(config, 0, latencies);
+    config.mode = control::ControllerMode::Paper;
+    const TrialResult paper = runTrial(config, 0, latencies);
+    EXPECT_TRUE(adaptive.success) << adaptive.failure;
+    EXPECT_GT(adaptive.path_samples, 0);
+    EXPECT_LE(adaptive.path_rms_um, 3.0);
+    EXPECT_LT(adaptive.path_rms_um, paper.path_rms_um);
+}
+
+TEST(TrialHarness, DistanceToPolylineMeasuresTheCrossTrackError) {
+    const std::vector<LabVec_um> line{{0.0, 0.0}, {10.0, 0.0}, {10.0, 10.0}};
+    EXPECT_NEAR(distanceToPolyline_um({5.0, 3.0}, line), 3.0, 1e-12);
+    EXPECT_NEAR(distanceToPolyline_um({12.0, 5.0}, line), 2.0, 1e-12);
+    EXPECT_NEAR(distanceToPolyline_um({-3.0, -4.0}, line), 5.0, 1e-12);
+}
+
+}  // namespace
+}  // namespace microsteer::pipeline

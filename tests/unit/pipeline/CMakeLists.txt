@@ -1,0 +1,10 @@
+microsteer_add_gtest(microsteer_pipeline_tests
+  SOURCES
+    LatencyWindowTest.cpp
+    LatestFrameSlotTest.cpp
+    LoopCoreSafetyTest.cpp
+    SettingsJsonTest.cpp
+  LIBS microsteer_pipeline
+  LABELS unit)
+target_include_directories(microsteer_pipeline_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/pipeline
+  ${PROJECT_SOURCE_DIR}/tests)

@@ -1,0 +1,206 @@
+// The coil command is zero unless everything is right: armed, a robot tracked, a goal; and an
+// emergency stop, a coil fault or a lost robot turn it off at once.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <mutex>
+#include <vector>
+
+#include "microsteer/pipeline/FieldCommanderFactory.h"
+#include "microsteer/pipeline/LoopCore.h"
+#include "microsteer/sim/SimulatedRig.h"
+
+namespace microsteer::pipeline {
+namespace {
+
+// A coil driver that records what it is told.
+class RecordingCoils final : public CoilDriver {
+  public:
+    Result<void> arm() override {
+        if (refuse_arm)
+            return makeError(ErrorCategory::Fatal, "refused");
+        armed = true;
+        ++arms;
+        return {};
+    }
+    Result<void> apply(const CoilCurrents_A& c) override {
+        if (!armed)
+            return makeError(ErrorCategory::InvalidArgument, "not armed");
+        if (fail_apply)
+            return makeError(ErrorCategory::Disconnected, "cable pulled");
+        applied.push_back(c);
+        return {};
+    }
+    void safeStop() noexcept override {
+        armed = false;
+        ++safe_stops;
+    }
+    CoilStatus status() const override {
+        CoilStatus s;
+        s.connected = true;
+        s.armed = armed;
+        s.fault_flags = fault_flags;
+        s.message = fault_flags ? "overcurrent on coil 3" : "";
+        return s;
+    }
+    std::string describe() const override { return "recording coils"; }
+
+    bool armed{false};
+    bool refuse_arm{false};
+    bool fail_apply{false};
+    std::uint32_t fault_flags{0};
+    int arms{0};
+    int safe_stops{0};
+    std::vector<CoilCurrents_A> applied;
+};
+
+double magnitude(const CoilCurrents_A& c) {
+    double sum = 0.0;
+    for (double v : c)
+        sum += v * v;
+    return std::sqrt(sum);
+}
+
+class LoopCoreSafety : public ::testing::Test {
+  protected:
+    LoopCoreSafety() {
+        settings.simulation.seed = 5;
+        settings.simulation.distractor_count = 0;
+        settings.simulation.offset_deg = 40.0;
+        rig = sim::makeSimulatedRig(settings.simulation);
+        image_to_lab = settings.simulation.imageToLab();
+        core.emplace(coils, makeFieldCommander(settings.coils).value(), image_to_lab, settings);
+    }
+
+    FramePtr nextFrame() { return rig.camera->grab(std::chrono::milliseconds(1000)).value(); }
+
+    // One loop iteration, with optional commands first.
+    const TelemetrySample& step(const FramePtr& frame, std::vector<LoopCommand> commands = {}) {
+        for (const LoopCommand& c : commands)
+            core->handle(c, *frame);
+        const TelemetrySample& t = core->steer(*frame, SteadyClock::now());
+        core->observe(*frame);
+        return t;
+    }
+
+    PixelVec robotPixel(const Frame& f) const {
+        return image_to_lab.toPixels(f.ground_truth->particles.front().position_um);
+    }
+
+    // Selects the robot, gives it a target 50 um away and arms.
+    void selectTargetAndArm() {
+        const FramePtr f = nextFrame();
+        const LabVec_um target =
+            f->ground_truth->particles.front().position_um + LabVec_um{50.0, 0.0};
+        step(f, {SelectRobotAt{robotPixel(*f), 20.0}, SetTarget{target}, Arm{}});
+    }
+
+    PipelineSettings settings;
+    sim::SimulatedRig rig;
+    ImageToLab image_to_lab{1.0, 1};
+    RecordingCoils coils;
+    std::optional<LoopCore> core;
+};
+
+TEST_F(LoopCoreSafety, NothingIsSentUntilArmed) {
+    const FramePtr f = nextFrame();
+    const LabVec_um target = f->ground_truth->particles.front().position_um + LabVec_um{50.0, 0.0};
+    const TelemetrySample& t = step(f, {SelectRobotAt{robotPixel(*f), 20.0}, SetTarget{target}});
+    EXPECT_EQ(t.track_state, RobotTrackState::Tracking);
+    EXPECT_FALSE(t.field_on);
+    EXPECT_EQ(t.field_off_reason, FieldOffReason::NotArmed);
+    for (int i = 0; i < 20; ++i)
+        step(nextFrame());
+    EXPECT_TRUE(coils.applied.empty());
+}
+
+TEST_F(LoopCoreSafety, ArmedWithARobotAndATargetTheFieldIsOnAndWithinLimits) {
+    selectTargetAndArm();
+    for (int i = 0; i < 30; ++i)
+        step(nextFrame());
+    const TelemetrySample& t = core->telemetry();
+    EXPECT_TRUE(t.field_on) << toString(t.field_off_reason);
+    ASSERT_FALSE(coils.applied.empty());
+    EXPECT_GT(magnitude(coils.applied.back()), 0.1);
+    for (const CoilCurrents_A& c : coils.applied)
+        for (std::size_t k = 0; k < c.size(); ++k)
+            EXPECT_LE(std::abs(c[k]), settings.coils.limits.max_abs_A[k] + 1e-12);
+}
+
+TEST_F(LoopCoreSafety, EmergencyStopZeroesAtOnceAndStaysOffUntilArmedAgain) {
+    selectTargetAndArm();
+    for (int i = 0; i < 10; ++i)
+        step(nextFrame());
+    const int stops_before = coils.safe_stops;
+    core->emergencyStop();
+    EXPECT_GT(coils.safe_stops, stops_before);
+    EXPECT_FALSE(coils.armed);
+    const std::size_t applied_before = coils.applied.size();
+    for (int i = 0; i < 10; ++i) {
+        const TelemetrySample& t = step(nextFrame());
+        EXPECT_FALSE(t.field_on);
+        EXPECT_EQ(t.field_off_reason, FieldOffReason::EmergencyStop);
+        EXPECT_EQ(magnitude(t.currents_commanded_A), 0.0);
+    }
+    EXPECT_EQ(coils.applied.size(), applied_before);  // nothing sent while disarmed
+    step(nextFrame(), {Arm{}});
+    for (int i = 0; i < 5; ++i)
+        step(nextFrame());
+    EXPECT_TRUE(core->telemetry().field_on);
+}
+
+TEST_F(LoopCoreSafety, ACoilFaultStopsTheCoilsAndNeedsAnExplicitArm) {
+    selectTargetAndArm();
+    for (int i = 0; i < 5; ++i)
+        step(nextFrame());
+    coils.fault_flags = static_cast<std::uint32_t>(CoilFault::Overcurrent);
+    const TelemetrySample& t = step(nextFrame());
+    EXPECT_FALSE(t.field_on);
+    EXPECT_EQ(t.field_off_reason, FieldOffReason::CoilFault);
+    EXPECT_FALSE(coils.armed);
+    EXPECT_NE(core->message().find("overcurrent"), std::string::npos);
+    coils.fault_flags = 0;
+    for (int i = 0; i < 5; ++i)
+        EXPECT_FALSE(step(nextFrame()).field_on);  // no silent re-arm
+}
+
+TEST_F(LoopCoreSafety, AFailedCommandSafeStops) {
+    selectTargetAndArm();
+    for (int i = 0; i < 5; ++i)
+        step(nextFrame());
+    coils.fail_apply = true;
+    const int stops_before = coils.safe_stops;
+    const TelemetrySample& t = step(nextFrame());
+    EXPECT_GT(coils.safe_stops, stops_before);
+    EXPECT_FALSE(t.field_on);
+    EXPECT_EQ(t.field_off_reason, FieldOffReason::CoilFault);
+}
+
+TEST_F(LoopCoreSafety, ALostRobotTurnsTheFieldOffAndSaysWhy) {
+    selectTargetAndArm();
+    for (int i = 0; i < 5; ++i)
+        step(nextFrame());
+    ASSERT_TRUE(core->telemetry().field_on);
+    // The robot vanishes: frames of empty background from now on.
+    FramePtr f = nextFrame();
+    auto blank = std::make_shared<Frame>(*f);
+    blank->image = cv::Mat(f->image.size(), f->image.type(), cv::Scalar(160));
+    const int frames_to_lose =
+        static_cast<int>(std::ceil(settings.tracking.max_coast_s * settings.simulation.fps)) + 3;
+    for (int i = 0; i < frames_to_lose; ++i) {
+        blank->sequence = f->sequence + 1 + static_cast<std::uint64_t>(i);
+        blank->source_time_s = f->source_time_s + (i + 1) / settings.simulation.fps;
+        step(blank);
+    }
+    const TelemetrySample& t = core->telemetry();
+    EXPECT_EQ(t.track_state, RobotTrackState::Lost);
+    EXPECT_FALSE(t.field_on);
+    EXPECT_EQ(t.field_off_reason, FieldOffReason::TrackLost);
+    EXPECT_EQ(magnitude(coils.applied.back()), 0.0);
+    EXPECT_NE(core->message().find("lost"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace microsteer::pipeline
