@@ -9,7 +9,9 @@ add_library(microsteer_coils_wire STATIC
 target_link_libraries(microsteer_coils_wire PUBLIC microsteer_core)
 microsteer_target_defaults(microsteer_coils_wire)
 
-add_library(microsteer_coils STATIC
+# Field to currents (actuation model, limiters, camera-to-coil frame, calibration fit): pure
+# maths over core + Eigen (+ JSON for the calibration files), no devices; part of microsteer_coils.
+add_library(microsteer_coils_model STATIC
   ActuationModel.cpp
   CalibrationFit.cpp
   CameraToCoilFrame.cpp
@@ -18,6 +20,21 @@ add_library(microsteer_coils STATIC
   FieldCommander.cpp
   SlewRateLimiter.cpp
 )
-target_link_libraries(microsteer_coils PUBLIC microsteer_core microsteer_coils_wire PkgConfig::LIBUSB
-  nlohmann_json::nlohmann_json Eigen3::Eigen)
+target_link_libraries(microsteer_coils_model PUBLIC microsteer_core nlohmann_json::nlohmann_json
+  Eigen3::Eigen)
+microsteer_target_defaults(microsteer_coils_model)
+
+add_library(microsteer_coils STATIC
+  AmplifierDriver.cpp
+  DeviceListing.cpp
+  InMemoryTransport.cpp
+  LibusbCdcTransport.cpp
+  LinuxCustomBaud.cpp
+  OpenAmplifier.cpp
+  PosixSerialTransport.cpp
+  SerialTransferLink.cpp
+  V1Link.cpp
+)
+target_link_libraries(microsteer_coils PUBLIC microsteer_core microsteer_coils_model microsteer_coils_wire PkgConfig::LIBUSB
+  nlohmann_json::nlohmann_json Eigen3::Eigen Threads::Threads)
 microsteer_target_defaults(microsteer_coils)

@@ -1,2 +1,4 @@
-# microsteer-amp-emulator: wraps the amplifier logic around a pseudo-terminal.
-# (filled by the coil-driver work)
+# microsteer-amp-emulator: wraps the portable amplifier logic around a pseudo-terminal.
+add_executable(microsteer-amp-emulator main.cpp)
+target_link_libraries(microsteer-amp-emulator PRIVATE microsteer_amplifier)
+microsteer_target_defaults(microsteer-amp-emulator)

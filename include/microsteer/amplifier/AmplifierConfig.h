@@ -1,0 +1,34 @@
+#pragma once
+// What a six-channel amplifier is: its limits, slew, watchdog, noise and which protocol it
+// speaks. Portable: no OS types.
+
+#include <array>
+#include <chrono>
+#include <cstdint>
+#include <string>
+
+#include "microsteer/coils/SerialTransferProtocol.h"
+#include "microsteer/core/Coils.h"
+
+namespace microsteer::amplifier {
+
+enum class AmplifierProtocol { V1, SerialTransfer };
+
+struct AmplifierConfig {
+    AmplifierProtocol protocol{AmplifierProtocol::V1};
+    coils::serialtransfer::Layout layout{coils::serialtransfer::Layout::standard()};
+    std::string firmware_name{"microsteer-amp-emu"};
+    std::uint8_t version_major{1};
+    std::uint8_t version_minor{0};
+    std::uint8_t version_patch{0};
+    CoilCurrents_A max_current_A{5.0, 5.0, 5.0, 5.0, 5.0, 5.0};
+    double slew_A_per_s{100.0};
+    // v1 only: the SerialTransfer firmware has no watchdog, and neither does its emulation.
+    std::chrono::microseconds watchdog{std::chrono::milliseconds(200)};
+    double noise_sigma_A{0.002};
+    std::uint64_t seed{1};
+    double ambient_C{25.0};
+    double heating_C_per_A2{0.5};  // steady-state rise per A^2 summed over coils
+};
+
+}  // namespace microsteer::amplifier

@@ -1,0 +1,90 @@
+#pragma once
+// The amplifier side of the coil link as portable C++ with no OS calls, so the same code
+// could run on the amplifier's microcontroller: bytes in (receive), bytes out (takeOutput),
+// time advanced by the caller (tick). The emulator wraps it around a pseudo-terminal.
+//
+// Protocol v1 behaviour: HELLO -> HELLO_REPLY; ARM clears latched faults and arms;
+// SET_CURRENTS (armed, within limits) sets the setpoints, which the outputs follow at the
+// slew limit; DISARM zeroes every coil at once; STATUS_REQUEST -> STATUS; any other type ->
+// NACK. Every valid frame feeds the watchdog: armed and no valid frame for `watchdog` -> every
+// coil zeroed, disarmed, WatchdogExpired latched.
+// SerialTransfer behaviour: each command packet sets the six coil currents (if within limits)
+// and is answered with six measured currents; no arming, no watchdog.
+
+#include <chrono>
+#include <cstdint>
+#include <optional>
+#include <random>
+#include <span>
+#include <vector>
+
+#include "microsteer/amplifier/AmplifierConfig.h"
+#include "microsteer/amplifier/AmplifierEvent.h"
+#include "microsteer/coils/ProtocolV1.h"
+#include "microsteer/coils/SerialTransferProtocol.h"
+
+namespace microsteer::amplifier {
+
+class AmplifierCore {
+  public:
+    using Micros = std::chrono::microseconds;
+
+    explicit AmplifierCore(AmplifierConfig config);
+
+    void receive(std::span<const std::uint8_t> bytes, Micros now);
+    void tick(Micros now);
+    std::vector<std::uint8_t> takeOutput();
+    std::vector<AmplifierEvent> takeEvents();
+
+    bool armed() const { return armed_; }
+    const CoilCurrents_A& output_A() const { return output_A_; }
+    CoilCurrents_A measured_A();
+    std::uint32_t faultFlags() const { return faults_; }
+    std::uint64_t rxErrors() const;
+
+    // Fault injection (the emulator's flags).
+    void injectOvercurrentAt(Micros at, std::size_t channel);
+    void injectOpenCoilAt(Micros at, std::size_t channel);  // that coil then measures ~0 A
+    void setDropEvery(std::uint32_t n);                     // ignore every n-th valid frame
+
+  private:
+    void handleV1(const coils::v1::Frame& frame, Micros now);
+    void handleSerialTransfer(const coils::serialtransfer::Packet& packet, Micros now);
+    void reply(std::uint16_t seq, coils::v1::MessageType type, std::span<const std::uint8_t> p);
+    void ack(const coils::v1::Frame& f);
+    void nack(const coils::v1::Frame& f, coils::v1::NackReason reason);
+    void zeroAll();
+    void log(Micros at, AmplifierEventKind kind, std::string text);
+    bool dropThisOne();
+    bool withinLimits(const CoilCurrents_A& a) const;
+
+    AmplifierConfig config_;
+    coils::v1::Decoder v1_decoder_;
+    coils::serialtransfer::Decoder st_decoder_;
+    std::vector<std::uint8_t> output_;
+    std::vector<AmplifierEvent> events_;
+    std::mt19937_64 rng_;
+    std::normal_distribution<double> noise_{0.0, 1.0};
+
+    bool armed_{false};
+    bool connected_{false};
+    bool energised_{false};
+    CoilCurrents_A setpoint_A_{};
+    CoilCurrents_A output_A_{};
+    std::uint32_t faults_{0};
+    std::uint16_t last_applied_sequence_{0};
+    std::optional<Micros> last_valid_;
+    std::optional<Micros> last_tick_;
+    double temperature_C_{25.0};
+
+    std::optional<Micros> overcurrent_at_;
+    std::size_t overcurrent_channel_{0};
+    bool overcurrent_fired_{false};
+    std::optional<Micros> open_coil_at_;
+    std::size_t open_coil_channel_{0};
+    Micros now_{0};
+    std::uint32_t drop_every_{0};
+    std::uint64_t valid_frames_{0};
+};
+
+}  // namespace microsteer::amplifier

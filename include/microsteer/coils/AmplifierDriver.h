@@ -1,0 +1,114 @@
+#pragma once
+// The CoilDriver for a real (or emulated) amplifier: speaks protocol v1 or the SerialTransfer
+// profile over a ByteTransport from its own I/O thread. The transport is created inside that
+// thread (from the factory) and never touched by any other thread; callers exchange small
+// value types with it under one mutex, and safeStop() uses atomics only.
+//
+// Safety rules it enforces (docs/protocol.md, "Safety"):
+//  - starts disarmed; apply() is refused unless armed; currents beyond the limits are refused;
+//  - while armed something is sent at least every command_period (< the 200 ms watchdog);
+//  - no reply for reply_timeout, a NACK of a command, an amplifier fault, or measured currents
+//    that disagree with the command -> zeros + DISARM on the wire and a latched fault;
+//  - transport failure -> Disconnected, armed false, fault LinkLost;
+//  - re-arming is only ever an explicit arm();
+//  - safeStop() (any thread, noexcept) and the destructor send zeros and DISARM; for the
+//    SerialTransfer firmware, which has no watchdog, zeros are also repeated while disarmed.
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <thread>
+
+#include "microsteer/coils/ByteTransport.h"
+#include "microsteer/coils/CoilDriver.h"
+#include "microsteer/coils/ProtocolV1.h"
+#include "microsteer/coils/SerialTransferProtocol.h"
+
+namespace microsteer::coils {
+
+enum class WireProtocol { V1, SerialTransfer };
+const char* toString(WireProtocol protocol);
+// "v1" or "serialtransfer".
+Result<WireProtocol> parseWireProtocol(std::string_view text);
+
+struct AmplifierDriverOptions {
+    // Host-side limit per coil; the effective limit is the smaller of this and the amplifier's.
+    CoilCurrents_A max_current_A{5.0, 5.0, 5.0, 5.0, 5.0, 5.0};
+    std::chrono::milliseconds command_period{10};  // heartbeat/refresh while armed (< 20 ms)
+    std::chrono::milliseconds status_period{20};
+    std::chrono::milliseconds reply_timeout{300};
+    std::chrono::milliseconds handshake_timeout{2000};
+    std::chrono::milliseconds arm_timeout{1000};
+    std::chrono::milliseconds write_timeout{100};
+    // Open/shorted coil: |measured - commanded| > abs + rel*|commanded| on `consecutive`
+    // statuses in a row, once the command has been steady for `settle` (slew, filtering).
+    double mismatch_abs_A{0.25};
+    double mismatch_rel{0.10};
+    std::chrono::milliseconds mismatch_settle{150};
+    int mismatch_consecutive{3};
+};
+
+class AmplifierDriver final : public CoilDriver {
+  public:
+    using TransportFactory = std::function<Result<std::unique_ptr<ByteTransport>>()>;
+
+    AmplifierDriver(TransportFactory factory, WireProtocol protocol, serialtransfer::Layout layout,
+                    AmplifierDriverOptions options, std::string description);
+    ~AmplifierDriver() override;
+
+    Result<void> arm() override;
+    Result<void> apply(const CoilCurrents_A& currents_A) override;
+    void safeStop() noexcept override;
+    CoilStatus status() const override;
+    std::string describe() const override;
+
+    // Blocks until the handshake (or, for SerialTransfer, the first reply) succeeded or failed.
+    Result<void> waitConnected(std::chrono::milliseconds timeout);
+    // One STATUS round trip (request -> reply), for tests, benchmarks and diagnostics.
+    Result<CoilStatus> queryStatus(std::chrono::milliseconds timeout);
+    // The effective per-coil limits (configured, narrowed by the amplifier's HELLO).
+    CoilCurrents_A limits_A() const;
+    std::optional<v1::HelloInfo> firmware() const;
+
+  private:
+    struct IoState;
+    void run();
+
+    const AmplifierDriverOptions options_;
+    const std::string description_;
+    const WireProtocol protocol_;
+    const serialtransfer::Layout layout_;
+    TransportFactory factory_;
+
+    mutable std::mutex mutex_;
+    std::condition_variable result_cv_;
+    // Shared with the I/O thread (under mutex_).
+    CoilStatus status_{};
+    CoilCurrents_A limits_A_{};
+    std::optional<v1::HelloInfo> hello_;
+    enum class Connection { Connecting, Connected, Failed } connection_{Connection::Connecting};
+    Error connection_error_{};
+    CoilCurrents_A pending_currents_{};
+    bool currents_pending_{false};
+    std::uint64_t arm_requested_{0};
+    std::uint64_t arm_done_{0};
+    Result<void> arm_result_{};
+    std::uint64_t query_requested_{0};
+    std::uint64_t query_done_{0};
+    Result<void> query_result_{};
+
+    // Lock-free so that safeStop() can be called from anywhere.
+    std::atomic<bool> armed_{false};
+    std::atomic<std::uint64_t> stop_generation_{0};
+    std::atomic<bool> exit_{false};
+
+    std::thread thread_;  // last: started after everything above exists
+};
+
+}  // namespace microsteer::coils

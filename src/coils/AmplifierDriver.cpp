@@ -1,0 +1,606 @@
+#include "microsteer/coils/AmplifierDriver.h"
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "LinkProtocol.h"
+#include "SerialTransferLink.h"
+#include "V1Link.h"
+#include "microsteer/core/Clock.h"
+
+namespace microsteer::coils {
+
+namespace {
+
+using std::chrono::milliseconds;
+constexpr milliseconds kReadSlice{1};      // the I/O loop's period when nothing arrives
+constexpr milliseconds kRetryPeriod{150};  // HELLO / ARM resend while unanswered
+
+std::string formatAmps(double a) {
+    std::array<char, 32> buf{};
+    std::snprintf(buf.data(), buf.size(), "%.3f A", a);
+    return buf.data();
+}
+
+std::uint32_t bit(CoilFault f) {
+    return static_cast<std::uint32_t>(f);
+}
+
+}  // namespace
+
+const char* toString(WireProtocol protocol) {
+    return protocol == WireProtocol::V1 ? "v1" : "serialtransfer";
+}
+
+Result<WireProtocol> parseWireProtocol(std::string_view text) {
+    if (text == "v1" || text.empty())
+        return WireProtocol::V1;
+    if (text == "serialtransfer")
+        return WireProtocol::SerialTransfer;
+    return makeError(ErrorCategory::InvalidArgument,
+                     "unknown coil protocol '" + std::string(text) +
+                         "': use v1 (microsteer amplifiers) or serialtransfer (Arduino firmware)");
+}
+
+// Everything only the I/O thread touches.
+struct AmplifierDriver::IoState {
+    std::unique_ptr<ByteTransport> transport;
+    std::unique_ptr<LinkProtocol> link;
+    std::vector<std::uint8_t> out;
+    std::vector<LinkEvent> events;
+    bool armed{false};
+    CoilCurrents_A commanded{};
+    SteadyTime last_command{};
+    SteadyTime last_status_request{};
+    std::optional<SteadyTime> first_unanswered;  // oldest request sent since the last reply
+    std::uint64_t seen_stop{0};
+    std::uint64_t handled_arm{0};
+    std::optional<std::uint16_t> arm_sequence;
+    std::uint16_t armed_at_sequence{0};
+    SteadyTime arm_deadline{};
+    SteadyTime arm_last_sent{};
+    std::uint64_t handled_query{0};
+    std::optional<std::uint16_t> query_sequence;
+    bool query_any_status{false};  // SerialTransfer: the next measured reply answers it
+    CoilCurrents_A settle_reference{};
+    SteadyTime settle_since{};
+    int mismatches{0};
+    std::uint64_t transport_errors{0};
+    bool disconnected{false};
+};
+
+AmplifierDriver::AmplifierDriver(TransportFactory factory, WireProtocol protocol,
+                                 serialtransfer::Layout layout, AmplifierDriverOptions options,
+                                 std::string description)
+    : options_(options)
+    , description_(std::move(description))
+    , protocol_(protocol)
+    , layout_(std::move(layout))
+    , factory_(std::move(factory))
+    , limits_A_(options.max_current_A) {
+    status_.message = "connecting to " + description_;
+    thread_ = std::thread([this] { run(); });
+}
+
+AmplifierDriver::~AmplifierDriver() {
+    safeStop();
+    exit_.store(true);
+    if (thread_.joinable())
+        thread_.join();
+}
+
+void AmplifierDriver::safeStop() noexcept {
+    // Atomics only: no lock, no allocation, nothing that can throw or wait. The I/O thread
+    // puts zeros and DISARM on the wire within one read slice.
+    armed_.store(false);
+    stop_generation_.fetch_add(1);
+}
+
+std::string AmplifierDriver::describe() const {
+    return "amplifier (" + std::string(toString(protocol_)) + ") on " + description_;
+}
+
+CoilStatus AmplifierDriver::status() const {
+    const std::lock_guard lock(mutex_);
+    return status_;
+}
+
+CoilCurrents_A AmplifierDriver::limits_A() const {
+    const std::lock_guard lock(mutex_);
+    return limits_A_;
+}
+
+std::optional<v1::HelloInfo> AmplifierDriver::firmware() const {
+    const std::lock_guard lock(mutex_);
+    return hello_;
+}
+
+Result<void> AmplifierDriver::waitConnected(milliseconds timeout) {
+    std::unique_lock lock(mutex_);
+    if (!result_cv_.wait_for(lock, timeout,
+                             [&] { return connection_ != Connection::Connecting; })) {
+        return makeError(ErrorCategory::Timeout,
+                         "no answer from the amplifier on " + description_ + " within " +
+                             std::to_string(timeout.count()) +
+                             " ms (powered? right port, protocol and baud?)");
+    }
+    if (connection_ == Connection::Failed)
+        return connection_error_;
+    return {};
+}
+
+Result<void> AmplifierDriver::arm() {
+    std::unique_lock lock(mutex_);
+    if (connection_ != Connection::Connected || !status_.connected) {
+        return makeError(ErrorCategory::Disconnected, "cannot arm: the amplifier on " +
+                                                          description_ + " is not connected (" +
+                                                          status_.message + ")");
+    }
+    const std::uint64_t ticket = ++arm_requested_;
+    const auto wait = options_.arm_timeout + milliseconds(500);
+    if (!result_cv_.wait_for(lock, wait, [&] { return arm_done_ >= ticket; })) {
+        return makeError(ErrorCategory::Timeout, "the amplifier did not confirm ARM");
+    }
+    return arm_result_;
+}
+
+Result<void> AmplifierDriver::apply(const CoilCurrents_A& currents_A) {
+    if (!armed_.load()) {
+        return makeError(ErrorCategory::InvalidArgument,
+                         "coils are not armed: arm them first (after a fault or an emergency "
+                         "stop, arming is the explicit way back)");
+    }
+    std::unique_lock lock(mutex_);
+    if (!status_.connected) {
+        return makeError(ErrorCategory::Disconnected, "amplifier disconnected: " + status_.message);
+    }
+    for (std::size_t i = 0; i < kCoilCount; ++i) {
+        if (!std::isfinite(currents_A[i]) || std::abs(currents_A[i]) > limits_A_[i] + 1e-9) {
+            return makeError(ErrorCategory::InvalidArgument,
+                             "coil " + std::to_string(i + 1) + ": " + formatAmps(currents_A[i]) +
+                                 " is beyond its limit of " + formatAmps(limits_A_[i]) +
+                                 " (the current limiter must run before the driver)");
+        }
+    }
+    pending_currents_ = currents_A;
+    currents_pending_ = true;
+    return {};
+}
+
+Result<CoilStatus> AmplifierDriver::queryStatus(milliseconds timeout) {
+    std::unique_lock lock(mutex_);
+    if (!status_.connected) {
+        return makeError(ErrorCategory::Disconnected, "amplifier disconnected: " + status_.message);
+    }
+    const std::uint64_t ticket = ++query_requested_;
+    if (!result_cv_.wait_for(lock, timeout, [&] { return query_done_ >= ticket; })) {
+        return makeError(ErrorCategory::Timeout,
+                         "no STATUS reply within " + std::to_string(timeout.count()) + " ms");
+    }
+    if (!query_result_.ok())
+        return query_result_.error();
+    return status_;
+}
+
+void AmplifierDriver::run() {
+    IoState io;
+    io.link = protocol_ == WireProtocol::V1
+                  ? std::unique_ptr<LinkProtocol>(std::make_unique<V1Link>())
+                  : std::unique_ptr<LinkProtocol>(std::make_unique<SerialTransferLink>(layout_));
+
+    auto finishConnection = [&](std::optional<Error> error) {
+        {
+            const std::lock_guard lock(mutex_);
+            if (connection_ != Connection::Connecting)
+                return;
+            if (error) {
+                connection_ = Connection::Failed;
+                connection_error_ = *error;
+                status_.connected = false;
+                status_.fault_flags |= bit(CoilFault::LinkLost);
+                status_.message = error->message;
+            } else {
+                connection_ = Connection::Connected;
+                status_.connected = true;
+            }
+        }
+        result_cv_.notify_all();
+    };
+    auto finishArm = [&](Result<void> result) {
+        io.arm_sequence.reset();
+        {
+            const std::lock_guard lock(mutex_);
+            arm_done_ = io.handled_arm;
+            arm_result_ = std::move(result);
+        }
+        result_cv_.notify_all();
+    };
+    auto finishQuery = [&](Result<void> result) {
+        io.query_sequence.reset();
+        io.query_any_status = false;
+        {
+            const std::lock_guard lock(mutex_);
+            query_done_ = io.handled_query;
+            query_result_ = std::move(result);
+        }
+        result_cv_.notify_all();
+    };
+    auto onDisconnected = [&](const Error& e) {
+        io.disconnected = true;
+        io.armed = false;
+        armed_.store(false);
+        {
+            const std::lock_guard lock(mutex_);
+            status_.connected = false;
+            status_.armed = false;
+            status_.commanded_A = {};
+            status_.fault_flags |= bit(CoilFault::LinkLost);
+            status_.message = "amplifier disconnected: " + e.message;
+        }
+        finishConnection(e);
+        {
+            // Anyone waiting in arm() or queryStatus() gets the reason at once.
+            const std::lock_guard lock(mutex_);
+            io.handled_arm = arm_requested_;
+            io.handled_query = query_requested_;
+        }
+        finishArm(e);
+        finishQuery(e);
+    };
+    // Sends one request; false once the transport is gone.
+    auto send = [&](LinkRequest request, const CoilCurrents_A& currents) -> std::uint16_t {
+        if (io.disconnected)
+            return 0;
+        io.out.clear();
+        const std::uint16_t seq = io.link->encode(request, currents, io.out);
+        if (io.out.empty())
+            return seq;
+        const auto w = io.transport->write(io.out, options_.write_timeout);
+        const SteadyTime now = SteadyClock::now();
+        if (!w.ok()) {
+            if (w.error().category == ErrorCategory::Disconnected) {
+                onDisconnected(w.error());
+                return seq;
+            }
+            ++io.transport_errors;
+            // A device that does not take bytes is as silent as one that does not answer.
+            if (!io.first_unanswered)
+                io.first_unanswered = now;
+            return seq;
+        }
+        if (io.link->expectsReply(request) && !io.first_unanswered)
+            io.first_unanswered = now;
+        if (request == LinkRequest::SetCurrents || request == LinkRequest::Heartbeat) {
+            io.last_command = now;
+        }
+        return seq;
+    };
+    // Zeros and DISARM on the wire, state to disarmed; `fault` bits latch until arm().
+    auto wireSafeStop = [&](std::uint32_t fault, const std::string& why) {
+        const bool was_armed = io.armed;
+        io.armed = false;
+        armed_.store(false);
+        io.commanded = {};
+        if (protocol_ == WireProtocol::V1) {
+            if (was_armed)
+                send(LinkRequest::SetCurrents, CoilCurrents_A{});
+            send(LinkRequest::Disarm, CoilCurrents_A{});
+        } else {
+            send(LinkRequest::Disarm, CoilCurrents_A{});  // a command of zeros: no watchdog there
+        }
+        {
+            const std::lock_guard lock(mutex_);
+            currents_pending_ = false;
+            status_.armed = false;
+            status_.commanded_A = {};
+            status_.fault_flags |= fault;
+            if (!why.empty())
+                status_.message = why;
+        }
+        if (io.arm_sequence) {
+            finishArm(makeError(ErrorCategory::Transient, "arming interrupted: " + why));
+        }
+    };
+    auto publishErrors = [&] {
+        const std::lock_guard lock(mutex_);
+        status_.errors_counted = io.link->errors() + io.transport_errors;
+    };
+
+    auto transport = factory_();
+    if (!transport.ok()) {
+        onDisconnected(transport.error());
+        return;
+    }
+    io.transport = std::move(transport.value());
+
+    std::array<std::uint8_t, 512> buffer{};
+    auto pump = [&](milliseconds slice) {
+        const auto r = io.transport->read(buffer, slice);
+        if (!r.ok()) {
+            if (r.error().category == ErrorCategory::Disconnected) {
+                onDisconnected(r.error());
+            } else {
+                ++io.transport_errors;
+            }
+            return;
+        }
+        io.events.clear();
+        if (*r > 0)
+            io.link->decode(std::span(buffer.data(), *r), io.events);
+    };
+
+    // Handshake: HELLO for v1; for SerialTransfer a command of zeros must be answered.
+    {
+        const LinkRequest hello =
+            io.link->hasHandshake() ? LinkRequest::Hello : LinkRequest::Disarm;
+        const SteadyTime deadline = SteadyClock::now() + options_.handshake_timeout;
+        SteadyTime last_sent{};
+        bool done = false;
+        while (!done && !io.disconnected && !exit_.load()) {
+            const SteadyTime now = SteadyClock::now();
+            if (now >= deadline) {
+                finishConnection(makeError(
+                    ErrorCategory::Timeout,
+                    "no " + std::string(io.link->hasHandshake() ? "HELLO reply" : "reply") +
+                        " from the amplifier on " + io.transport->describe() + " (" +
+                        io.link->name() + ") within " +
+                        std::to_string(options_.handshake_timeout.count()) +
+                        " ms: is it powered, is it the right port, protocol and baud?"));
+                return;
+            }
+            if (now - last_sent >= kRetryPeriod) {
+                send(hello, CoilCurrents_A{});
+                last_sent = now;
+            }
+            pump(kReadSlice);
+            for (const LinkEvent& e : io.events) {
+                if (io.link->hasHandshake() && e.kind == LinkEvent::Kind::HelloReply) {
+                    if (e.hello->coil_count != kCoilCount) {
+                        finishConnection(makeError(ErrorCategory::Protocol,
+                                                   "the amplifier reports " +
+                                                       std::to_string(e.hello->coil_count) +
+                                                       " coils; microsteer drives exactly 6"));
+                        return;
+                    }
+                    const std::lock_guard lock(mutex_);
+                    hello_ = e.hello;
+                    for (std::size_t i = 0; i < kCoilCount; ++i) {
+                        limits_A_[i] = std::min(options_.max_current_A[i],
+                                                v1::fromMilliamps(e.hello->max_current_mA[i]));
+                    }
+                    status_.message = "connected to " + e.hello->firmware_name + " " +
+                                      std::to_string(e.hello->version_major) + "." +
+                                      std::to_string(e.hello->version_minor) + "." +
+                                      std::to_string(e.hello->version_patch) + " on " +
+                                      io.transport->describe();
+                    done = true;
+                } else if (!io.link->hasHandshake() && e.kind == LinkEvent::Kind::Status) {
+                    const std::lock_guard lock(mutex_);
+                    status_.measured_A = e.measured_A;
+                    status_.message = "connected to SerialTransfer firmware on " +
+                                      io.transport->describe() +
+                                      " (it has no watchdog: zeros are sent on every stop)";
+                    done = true;
+                }
+            }
+        }
+        if (!done)
+            return;
+        io.first_unanswered.reset();
+        finishConnection(std::nullopt);
+    }
+    io.seen_stop = stop_generation_.load();
+
+    while (!io.disconnected) {
+        SteadyTime now = SteadyClock::now();
+
+        // 1. Stops first, so nothing queued before a stop can follow it onto the wire.
+        if (const std::uint64_t g = stop_generation_.load(); g != io.seen_stop) {
+            io.seen_stop = g;
+            wireSafeStop(0, io.armed || io.arm_sequence ? "stopped: coils commanded to zero"
+                                                        : std::string{});
+        }
+        if (exit_.load())
+            break;
+
+        // 2. Arm requests.
+        std::uint64_t arm_ticket = 0;
+        std::uint64_t query_ticket = 0;
+        CoilCurrents_A new_currents{};
+        bool have_currents = false;
+        {
+            const std::lock_guard lock(mutex_);
+            if (arm_requested_ > io.handled_arm)
+                arm_ticket = arm_requested_;
+            if (query_requested_ > io.handled_query)
+                query_ticket = query_requested_;
+            if (currents_pending_) {
+                new_currents = pending_currents_;
+                currents_pending_ = false;
+                have_currents = true;
+            }
+        }
+        if (arm_ticket != 0) {
+            io.handled_arm = arm_ticket;
+            {
+                const std::lock_guard lock(mutex_);
+                status_.fault_flags = 0;  // arming is the explicit acknowledgement of faults
+                status_.message = "arming";
+            }
+            io.mismatches = 0;
+            io.commanded = {};
+            io.settle_reference = {};
+            io.settle_since = now;
+            if (io.link->hasArm()) {
+                io.arm_sequence = send(LinkRequest::Arm, CoilCurrents_A{});
+                io.arm_deadline = now + options_.arm_timeout;
+                io.arm_last_sent = now;
+            } else {
+                send(LinkRequest::SetCurrents, CoilCurrents_A{});
+                io.armed = true;
+                armed_.store(true);
+                {
+                    const std::lock_guard lock(mutex_);
+                    status_.armed = true;
+                    status_.message = "armed (SerialTransfer: the host is the only watchdog)";
+                }
+                finishArm({});
+            }
+        }
+        if (io.arm_sequence) {
+            if (now >= io.arm_deadline) {
+                finishArm(makeError(ErrorCategory::Timeout,
+                                    "the amplifier did not acknowledge ARM within " +
+                                        std::to_string(options_.arm_timeout.count()) + " ms"));
+            } else if (now - io.arm_last_sent >= kRetryPeriod) {
+                io.arm_sequence = send(LinkRequest::Arm, CoilCurrents_A{});  // ARM is idempotent
+                io.arm_last_sent = now;
+            }
+        }
+
+        // 3. Commands and the heartbeat.
+        if (io.armed && have_currents) {
+            io.commanded = new_currents;
+            send(LinkRequest::SetCurrents, io.commanded);
+            for (std::size_t i = 0; i < kCoilCount; ++i) {
+                if (std::abs(io.commanded[i] - io.settle_reference[i]) >
+                    options_.mismatch_abs_A / 2) {
+                    io.settle_reference = io.commanded;
+                    io.settle_since = now;
+                    break;
+                }
+            }
+            const std::lock_guard lock(mutex_);
+            status_.commanded_A = io.commanded;
+        }
+        now = SteadyClock::now();
+        if (io.armed && now - io.last_command >= options_.command_period) {
+            send(protocol_ == WireProtocol::V1 ? LinkRequest::Heartbeat : LinkRequest::SetCurrents,
+                 io.commanded);
+        }
+
+        // 4. Status polls (and explicit round trips).
+        if (query_ticket != 0 || now - io.last_status_request >= options_.status_period) {
+            if (query_ticket != 0)
+                io.handled_query = query_ticket;
+            if (protocol_ == WireProtocol::V1) {
+                const std::uint16_t seq = send(LinkRequest::StatusRequest, io.commanded);
+                if (query_ticket != 0)
+                    io.query_sequence = seq;
+            } else {
+                if (!io.armed)
+                    send(LinkRequest::Disarm, CoilCurrents_A{});  // zeros, again
+                else if (query_ticket != 0)
+                    send(LinkRequest::SetCurrents, io.commanded);
+                if (query_ticket != 0)
+                    io.query_any_status = true;
+            }
+            io.last_status_request = now;
+        }
+
+        // 5. Replies.
+        pump(kReadSlice);
+        if (io.disconnected)
+            break;
+        now = SteadyClock::now();
+        if (!io.events.empty())
+            io.first_unanswered.reset();
+        for (const LinkEvent& e : io.events) {
+            switch (e.kind) {
+                case LinkEvent::Kind::HelloReply:
+                    break;
+                case LinkEvent::Kind::Ack:
+                    if (io.arm_sequence && e.about == v1::MessageType::Arm &&
+                        e.sequence == *io.arm_sequence) {
+                        io.armed = true;
+                        io.armed_at_sequence = e.sequence;
+                        armed_.store(true);
+                        {
+                            const std::lock_guard lock(mutex_);
+                            status_.armed = true;
+                            status_.commanded_A = {};
+                            status_.message = "armed";
+                        }
+                        finishArm({});
+                    }
+                    break;
+                case LinkEvent::Kind::Nack:
+                    if (io.arm_sequence && e.about == v1::MessageType::Arm &&
+                        e.sequence == *io.arm_sequence) {
+                        finishArm(makeError(ErrorCategory::Protocol,
+                                            std::string("the amplifier refused to arm: ") +
+                                                v1::toString(e.reason)));
+                    } else if (io.armed && e.about == v1::MessageType::SetCurrents &&
+                               static_cast<std::int16_t>(e.sequence - io.armed_at_sequence) > 0) {
+                        wireSafeStop(bit(CoilFault::ProtocolError),
+                                     std::string("the amplifier refused a current command (") +
+                                         v1::toString(e.reason) +
+                                         "): coils commanded to zero; arm again to continue");
+                    }
+                    break;
+                case LinkEvent::Kind::Status: {
+                    {
+                        const std::lock_guard lock(mutex_);
+                        status_.measured_A = e.measured_A;
+                        status_.temperature_C = e.temperature_C;
+                        status_.fault_flags |= e.fault_flags;
+                    }
+                    const bool answers_query =
+                        io.query_any_status ||
+                        (io.query_sequence && e.sequence == *io.query_sequence);
+                    const bool after_arm =
+                        static_cast<std::int16_t>(e.sequence - io.armed_at_sequence) > 0;
+                    if (io.armed && e.fault_flags != 0) {
+                        wireSafeStop(e.fault_flags,
+                                     "the amplifier reports a fault (flags 0x" +
+                                         std::to_string(e.fault_flags) +
+                                         "): coils commanded to zero; fix it, then arm again");
+                    } else if (io.armed && e.armed && !*e.armed && after_arm) {
+                        wireSafeStop(bit(CoilFault::WatchdogExpired),
+                                     "the amplifier disarmed by itself (its watchdog?): coils "
+                                     "commanded to zero; arm again to continue");
+                    } else if (io.armed && now - io.settle_since >= options_.mismatch_settle) {
+                        std::optional<std::size_t> bad;
+                        for (std::size_t i = 0; i < kCoilCount && !bad; ++i) {
+                            const double tol = options_.mismatch_abs_A +
+                                               options_.mismatch_rel * std::abs(io.commanded[i]);
+                            if (std::abs(e.measured_A[i] - io.commanded[i]) > tol)
+                                bad = i;
+                        }
+                        io.mismatches = bad ? io.mismatches + 1 : 0;
+                        if (bad && io.mismatches >= options_.mismatch_consecutive) {
+                            wireSafeStop(bit(CoilFault::OpenOrShortedCoil),
+                                         "coil " + std::to_string(*bad + 1) + " measures " +
+                                             formatAmps(e.measured_A[*bad]) + " for " +
+                                             formatAmps(io.commanded[*bad]) +
+                                             " commanded: open or shorted coil? Coils commanded "
+                                             "to zero; check the wiring, then arm again");
+                        }
+                    }
+                    if (answers_query)
+                        finishQuery({});
+                    break;
+                }
+            }
+        }
+        publishErrors();
+
+        // 6. Silence.
+        if (io.first_unanswered && now - *io.first_unanswered > options_.reply_timeout) {
+            io.first_unanswered.reset();
+            const bool was_armed = io.armed;
+            wireSafeStop(bit(CoilFault::LinkLost),
+                         "the amplifier stopped answering for " +
+                             std::to_string(options_.reply_timeout.count()) + " ms" +
+                             (was_armed ? ": coils commanded to zero" : "") +
+                             "; check power and cable, then arm again");
+            if (io.query_sequence || io.query_any_status) {
+                finishQuery(makeError(ErrorCategory::Timeout, "the amplifier stopped answering"));
+            }
+        }
+    }
+}
+
+}  // namespace microsteer::coils

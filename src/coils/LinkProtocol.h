@@ -1,0 +1,48 @@
+#pragma once
+// What the amplifier driver needs from a wire protocol, so one I/O loop serves both protocol
+// v1 and the SerialTransfer profile. Private to the coils library.
+
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "microsteer/coils/ProtocolV1.h"
+#include "microsteer/core/Coils.h"
+
+namespace microsteer::coils {
+
+enum class LinkRequest { Hello, Arm, Disarm, SetCurrents, Heartbeat, StatusRequest };
+
+struct LinkEvent {
+    enum class Kind { HelloReply, Ack, Nack, Status };
+    Kind kind{Kind::Status};
+    std::uint16_t sequence{0};  // the request this answers (v1); 0 for SerialTransfer
+    v1::MessageType about{v1::MessageType::Hello};
+    v1::NackReason reason{v1::NackReason::UnknownType};
+    std::optional<v1::HelloInfo> hello;
+    CoilCurrents_A measured_A{};
+    double temperature_C{0.0};
+    std::uint32_t fault_flags{0};
+    std::optional<bool> armed;  // unknown for SerialTransfer
+};
+
+class LinkProtocol {
+  public:
+    virtual ~LinkProtocol() = default;
+    virtual bool hasHandshake() const = 0;  // HELLO / HELLO_REPLY
+    virtual bool hasArm() const = 0;        // ARM / DISARM on the wire
+    virtual bool hasWatchdog() const = 0;   // the amplifier zeroes by itself when we go silent
+    // Appends the request's bytes (nothing when the protocol has no such message); returns the
+    // sequence number used.
+    virtual std::uint16_t encode(LinkRequest request, const CoilCurrents_A& currents_A,
+                                 std::vector<std::uint8_t>& out) = 0;
+    // Whether `request` is answered by exactly one reply.
+    virtual bool expectsReply(LinkRequest request) const = 0;
+    virtual void decode(std::span<const std::uint8_t> bytes, std::vector<LinkEvent>& out) = 0;
+    virtual std::uint64_t errors() const = 0;
+    virtual std::string name() const = 0;
+};
+
+}  // namespace microsteer::coils

@@ -1,0 +1,240 @@
+// microsteer-amp-emulator: a six-channel amplifier on a pseudo-terminal. It prints the slave
+// path (the "device" to open) as its first stdout line, then one line per state change:
+//   [   12.345678] armed
+// with seconds since start on the emulator's own steady clock. The amplifier logic is the
+// portable AmplifierCore; this file only adds the pty, the clock and the fault injection.
+
+#include <fcntl.h>
+#include <poll.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <array>
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <optional>
+#include <random>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "microsteer/amplifier/AmplifierCore.h"
+
+namespace {
+
+using namespace microsteer;
+using Micros = std::chrono::microseconds;
+
+volatile std::sig_atomic_t g_stop = 0;  // the only thing a signal handler may touch
+void onSignal(int) {
+    g_stop = 1;
+}
+
+struct Options {
+    amplifier::AmplifierConfig config;
+    std::uint32_t drop_every{0};
+    double corrupt_rate{0.0};
+    std::optional<double> stall_after_s;
+    std::optional<double> overcurrent_at_s;
+    std::optional<double> open_coil_at_s;
+    std::optional<double> disconnect_after_s;
+};
+
+[[noreturn]] void usage(const char* why) {
+    std::fprintf(stderr,
+                 "microsteer-amp-emulator: %s\n"
+                 "usage: microsteer-amp-emulator [--protocol v1|serialtransfer] [--layout LIST]\n"
+                 "  [--max-current A] [--slew A_PER_S] [--noise A] [--seed N]\n"
+                 "  [--drop-every N]      ignore every N-th valid frame\n"
+                 "  [--corrupt-rate P]    flip one bit of each byte sent with probability P\n"
+                 "  [--stall-after S]     stop reading, answering and ticking after S seconds\n"
+                 "  [--overcurrent-at S]  report an overcurrent on coil 1 at S seconds\n"
+                 "  [--open-coil-at S]    coil 1 measures 0 A from S seconds on\n"
+                 "  [--disconnect-after S] close the pseudo-terminal after S seconds and exit\n",
+                 why);
+    std::exit(2);
+}
+
+double number(const char* flag, const char* text) {
+    char* end = nullptr;
+    const double v = std::strtod(text, &end);
+    if (end == text || *end != '\0' || v < 0) {
+        std::fprintf(stderr, "microsteer-amp-emulator: %s needs a non-negative number, not '%s'\n",
+                     flag, text);
+        std::exit(2);
+    }
+    return v;
+}
+
+Options parse(int argc, char** argv) {
+    Options o;
+    for (int i = 1; i < argc; ++i) {
+        const std::string_view a = argv[i];
+        if (a == "--help" || a == "-h")
+            usage("a six-channel amplifier on a pseudo-terminal");
+        if (i + 1 >= argc)
+            usage(("missing value for " + std::string(a)).c_str());
+        const char* v = argv[++i];
+        if (a == "--protocol") {
+            if (std::string_view(v) == "v1") {
+                o.config.protocol = amplifier::AmplifierProtocol::V1;
+            } else if (std::string_view(v) == "serialtransfer") {
+                o.config.protocol = amplifier::AmplifierProtocol::SerialTransfer;
+                o.config.firmware_name = "serialtransfer-emu";
+            } else {
+                usage("--protocol is v1 or serialtransfer");
+            }
+        } else if (a == "--layout") {
+            auto l = coils::serialtransfer::Layout::parse(v);
+            if (!l.ok())
+                usage(l.error().message.c_str());
+            o.config.layout = *l;
+        } else if (a == "--max-current") {
+            o.config.max_current_A.fill(number("--max-current", v));
+        } else if (a == "--slew") {
+            o.config.slew_A_per_s = number("--slew", v);
+        } else if (a == "--noise") {
+            o.config.noise_sigma_A = number("--noise", v);
+        } else if (a == "--seed") {
+            o.config.seed = static_cast<std::uint64_t>(number("--seed", v));
+        } else if (a == "--drop-every") {
+            o.drop_every = static_cast<std::uint32_t>(number("--drop-every", v));
+        } else if (a == "--corrupt-rate") {
+            o.corrupt_rate = number("--corrupt-rate", v);
+            if (o.corrupt_rate > 1.0)
+                usage("--corrupt-rate is a probability in [0, 1]");
+        } else if (a == "--stall-after") {
+            o.stall_after_s = number("--stall-after", v);
+        } else if (a == "--overcurrent-at") {
+            o.overcurrent_at_s = number("--overcurrent-at", v);
+        } else if (a == "--open-coil-at") {
+            o.open_coil_at_s = number("--open-coil-at", v);
+        } else if (a == "--disconnect-after") {
+            o.disconnect_after_s = number("--disconnect-after", v);
+        } else {
+            usage(("unknown flag " + std::string(a)).c_str());
+        }
+    }
+    return o;
+}
+
+Micros micros(double s) {
+    return Micros(static_cast<std::int64_t>(s * 1e6));
+}
+
+void logLine(Micros at, const std::string& text) {
+    std::printf("[%12.6f] %s\n", static_cast<double>(at.count()) / 1e6, text.c_str());
+    std::fflush(stdout);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    const Options opt = parse(argc, argv);
+
+    const int master = ::posix_openpt(O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
+    if (master < 0 || ::grantpt(master) != 0 || ::unlockpt(master) != 0) {
+        std::fprintf(stderr, "microsteer-amp-emulator: cannot create a pseudo-terminal: %s\n",
+                     std::strerror(errno));
+        return 1;
+    }
+    std::array<char, 128> name{};
+    if (::ptsname_r(master, name.data(), name.size()) != 0) {
+        std::fprintf(stderr, "microsteer-amp-emulator: ptsname: %s\n", std::strerror(errno));
+        return 1;
+    }
+    // Holding the slave open keeps the master readable while no host is attached (otherwise
+    // reads fail with EIO between hosts), and lets us put the line in raw mode before anyone
+    // opens it.
+    const int slave = ::open(name.data(), O_RDWR | O_NOCTTY | O_CLOEXEC);
+    if (slave < 0) {
+        std::fprintf(stderr, "microsteer-amp-emulator: cannot open %s: %s\n", name.data(),
+                     std::strerror(errno));
+        return 1;
+    }
+    termios tio{};
+    ::tcgetattr(slave, &tio);
+    ::cfmakeraw(&tio);
+    ::tcsetattr(slave, TCSANOW, &tio);
+
+    struct sigaction sa {};
+    sa.sa_handler = onSignal;
+    ::sigaction(SIGINT, &sa, nullptr);
+    ::sigaction(SIGTERM, &sa, nullptr);
+    std::signal(SIGPIPE, SIG_IGN);
+
+    std::printf("%s\n", name.data());
+    std::fflush(stdout);
+
+    amplifier::AmplifierCore amp(opt.config);
+    if (opt.drop_every)
+        amp.setDropEvery(opt.drop_every);
+    if (opt.overcurrent_at_s)
+        amp.injectOvercurrentAt(micros(*opt.overcurrent_at_s), 0);
+    if (opt.open_coil_at_s)
+        amp.injectOpenCoilAt(micros(*opt.open_coil_at_s), 0);
+    std::mt19937_64 rng(opt.config.seed ^ 0x9E3779B97F4A7C15ull);
+    std::uniform_real_distribution<double> uniform(0.0, 1.0);
+    std::uniform_int_distribution<int> bitpick(0, 7);
+
+    const auto start = std::chrono::steady_clock::now();
+    auto now = [&] {
+        return std::chrono::duration_cast<Micros>(std::chrono::steady_clock::now() - start);
+    };
+    logLine(now(), std::string("ready: ") +
+                       (opt.config.protocol == amplifier::AmplifierProtocol::V1
+                            ? "protocol v1, watchdog 200 ms"
+                            : "SerialTransfer profile (" + opt.config.layout.describe() +
+                                  "), no watchdog") +
+                       " on " + name.data());
+
+    bool stalled = false;
+    std::uint64_t dropped_out = 0;
+    std::array<std::uint8_t, 4096> buf{};
+    int rc = 0;
+    while (!g_stop) {
+        const Micros t = now();
+        if (opt.disconnect_after_s && t >= micros(*opt.disconnect_after_s)) {
+            logLine(t, "disconnected: closing the pseudo-terminal (fault injection)");
+            break;
+        }
+        if (!stalled && opt.stall_after_s && t >= micros(*opt.stall_after_s)) {
+            stalled = true;
+            logLine(t, "stalled: no more reading, answering or ticking (fault injection)");
+        }
+        pollfd p{master, POLLIN, 0};
+        const int r = ::poll(&p, 1, 1);
+        if (stalled)
+            continue;
+        if (r > 0 && (p.revents & POLLIN)) {
+            const ssize_t n = ::read(master, buf.data(), buf.size());
+            if (n > 0)
+                amp.receive(std::span(buf.data(), static_cast<std::size_t>(n)), now());
+        }
+        amp.tick(now());
+        std::vector<std::uint8_t> out = amp.takeOutput();
+        if (opt.corrupt_rate > 0.0) {
+            for (auto& b : out) {
+                if (uniform(rng) < opt.corrupt_rate)
+                    b ^= static_cast<std::uint8_t>(1u << bitpick(rng));
+            }
+        }
+        if (!out.empty()) {
+            const ssize_t w = ::write(master, out.data(), out.size());
+            if (w < static_cast<ssize_t>(out.size()))
+                ++dropped_out;  // host not reading: drop
+        }
+        for (const auto& e : amp.takeEvents())
+            logLine(e.at, e.text);
+    }
+    if (g_stop)
+        logLine(now(), "exiting on signal: every coil zeroed");
+    (void)dropped_out;
+    ::close(slave);
+    ::close(master);
+    return rc;
+}
