@@ -51,9 +51,24 @@ bool PathPlanner::plan(LabVec_um start, LabVec_um goal, std::span<const LabVec_u
         out.push_back(goal);
         return true;
     }
+    // A wall longer than the border blocks every way round inside the grid: widen it
+    // (the cells grow with it, the cell count stays bounded).
+    for (double border = s_.border_um; border <= 4.0 * s_.border_um + 1e-9; border *= 2.0) {
+        if (planOnGrid(start, goal, obstacles, clearance_um, border, out)) {
+            return true;
+        }
+    }
+    out.clear();
+    out.push_back(start);
+    out.push_back(goal);
+    return false;
+}
 
+bool PathPlanner::planOnGrid(LabVec_um start, LabVec_um goal, std::span<const LabVec_um> obstacles,
+                             double clearance_um, double border_um, std::vector<LabVec_um>& out) {
+    out.clear();
     // Grid over the start/goal box with a border; coarser cells if the area is large.
-    const double pad = s_.border_um + clearance_um;
+    const double pad = border_um + clearance_um;
     const double x0 = std::min(start.x, goal.x) - pad;
     const double y0 = std::min(start.y, goal.y) - pad;
     const double w = std::abs(start.x - goal.x) + 2.0 * pad;
@@ -66,8 +81,6 @@ bool PathPlanner::plan(LabVec_um start, LabVec_um goal, std::span<const LabVec_u
     const int ny = std::max(2, static_cast<int>(std::ceil(h / cell)));
     const auto n = static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny);
     if (n > blocked_.capacity()) {
-        out.push_back(start);
-        out.push_back(goal);
         return false;
     }
     auto centre = [&](int cx, int cy) {
@@ -182,8 +195,6 @@ bool PathPlanner::plan(LabVec_um start, LabVec_um goal, std::span<const LabVec_u
         }
     }
     if (!found) {
-        out.push_back(start);
-        out.push_back(goal);
         return false;
     }
 

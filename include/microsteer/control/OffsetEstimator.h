@@ -14,7 +14,7 @@ namespace microsteer::control {
 
 struct OffsetEstimatorSettings {
     double window_s{4.0};
-    double settle_s{0.45};
+    double settle_s{0.2};
     double field_change_threshold_rad{0.35};
     double outlier_threshold_rad{0.87};
     double min_speed_um_s{2.0};

@@ -34,6 +34,9 @@ class PathPlanner {
                             double clearance_um);
 
   private:
+    bool planOnGrid(LabVec_um start_um, LabVec_um goal_um, std::span<const LabVec_um> obstacles_um,
+                    double clearance_um, double border_um, std::vector<LabVec_um>& out);
+
     PlannerSettings s_;
     std::vector<std::uint8_t> blocked_;
     std::vector<float> g_;

@@ -1,2 +1,17 @@
-microsteer_add_gtest(microsteer_control_tests SOURCES PaperControllerTest.cpp ClosedLoopTrialsTest
-                         .cpp LIBS microsteer_control LABELS unit)
+microsteer_add_gtest(microsteer_control_tests
+  SOURCES
+    PaperControllerTest.cpp
+    VelocityEstimatorTest.cpp
+    OffsetEstimatorTest.cpp
+    PathToolsTest.cpp
+    PathPlannerTest.cpp
+    SteeringControllerTest.cpp
+    ClosedLoopTrialsTest.cpp
+  LIBS microsteer_control
+  LABELS unit)
+
+# Replaces the global operator new to count allocations: its own executable.
+microsteer_add_gtest(microsteer_control_alloc_tests
+  SOURCES NoAllocationTest.cpp
+  LIBS microsteer_control
+  LABELS unit)
