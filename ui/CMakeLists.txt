@@ -4,6 +4,10 @@ qt_standard_project_setup()
 
 # The widgets as a library, so tests/gui drives the very same window the app shows.
 add_library(microsteer_ui STATIC
+  AppOptions.cpp
+  AppOptions.h
+  ClosedLoopPort.cpp
+  ClosedLoopPort.h
   CurrentBars.cpp
   CurrentBars.h
   FrameImage.cpp
@@ -15,6 +19,8 @@ add_library(microsteer_ui STATIC
   OverlayPainterQt.h
   PlotsPanel.cpp
   PlotsPanel.h
+  SnapshotScene.cpp
+  SnapshotScene.h
   Theme.cpp
   Theme.h
   VideoView.cpp
@@ -24,5 +30,9 @@ add_library(microsteer_ui STATIC
 )
 set_target_properties(microsteer_ui PROPERTIES AUTOMOC ON)
 target_include_directories(microsteer_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(microsteer_ui PUBLIC microsteer_core opencv_core Qt6::Widgets Qt6::Charts)
+target_link_libraries(microsteer_ui PUBLIC microsteer_pipeline Qt6::Widgets Qt6::Charts)
 microsteer_target_defaults(microsteer_ui)
+
+add_executable(microsteer main.cpp)
+target_link_libraries(microsteer PRIVATE microsteer_ui)
+microsteer_target_defaults(microsteer)

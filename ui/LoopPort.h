@@ -6,8 +6,10 @@
 #include <memory>
 #include <vector>
 
+#include "microsteer/core/Result.h"
 #include "microsteer/core/Vec2.h"
 #include "microsteer/pipeline/LoopSnapshot.h"
+#include "microsteer/pipeline/PipelineSettings.h"
 
 namespace microsteer::ui {
 
@@ -29,6 +31,15 @@ class LoopPort {
     virtual void emergencyStop() noexcept = 0;
     // Ends the loop, zeroes the coils, joins its threads. Idempotent.
     virtual void stop() = 0;
+
+    // The session's settings as they are now (what Session > Export writes).
+    virtual pipeline::PipelineSettings settings() const = 0;
+    // Live changes the loop applies at its next frame.
+    virtual void applyControllerSettings(const control::ControllerSettings& settings) = 0;
+    virtual void applyDetectorSettings(const vision::DetectorSettings& settings) = 0;
+    // New devices (another source or coil backend): stops the running loop (coils to zero),
+    // opens the new devices and starts again. On error the loop stays stopped.
+    virtual Result<void> restart(const pipeline::PipelineSettings& settings) = 0;
 };
 
 }  // namespace microsteer::ui

@@ -226,8 +226,9 @@ void MainWindow::buildActions() {
     bar->addWidget(spacer);
     badge_ = new QLabel(bar);
     badge_->setObjectName("badge");
-    badge_->hide();
-    bar->addWidget(badge_);
+    // A toolbar shows or hides its widgets through their actions.
+    badge_action_ = bar->addWidget(badge_);
+    badge_action_->setVisible(false);
 }
 
 void MainWindow::buildDocks() {
@@ -305,7 +306,7 @@ void MainWindow::showSnapshot(const std::shared_ptr<const pipeline::LoopSnapshot
     view_->setSelectRadius_px(s.image_to_lab.toPixels(select_radius_um_));
     view_->show(snapshot, std::move(scene));
 
-    badge_->setVisible(s.simulation);
+    badge_action_->setVisible(s.simulation);
     if (s.simulation) {
         badge_->setText(tr("SIMULATION"));
         badge_->setToolTip(

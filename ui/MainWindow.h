@@ -67,6 +67,7 @@ class MainWindow : public QMainWindow {
     QAction* arm_action_{nullptr};
     QAction* disarm_action_{nullptr};
     QLabel* badge_{nullptr};
+    QAction* badge_action_{nullptr};
     QLabel* banner_{nullptr};
     QLabel* fps_label_{nullptr};
     QLabel* cursor_label_{nullptr};

@@ -33,6 +33,21 @@ class FakeLoop : public LoopPort {
         ++emergency_stop_count;
     }
     void stop() override { ++stop_count; }
+    pipeline::PipelineSettings settings() const override { return session; }
+    void applyControllerSettings(const control::ControllerSettings& s) override {
+        session.control = s;
+    }
+    void applyDetectorSettings(const vision::DetectorSettings& s) override {
+        session.tracking.detector = s;
+    }
+    Result<void> restart(const pipeline::PipelineSettings& s) override {
+        session = s;
+        ++restart_count;
+        return {};
+    }
+
+    pipeline::PipelineSettings session;
+    int restart_count{0};
 
     std::shared_ptr<const pipeline::LoopSnapshot> snapshot;
     std::optional<PixelVec> selected_px;

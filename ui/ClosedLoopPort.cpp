@@ -1,0 +1,100 @@
+#include "ClosedLoopPort.h"
+
+#include <utility>
+
+namespace microsteer::ui {
+
+Result<std::unique_ptr<ClosedLoopPort>> ClosedLoopPort::start(
+    const pipeline::PipelineSettings& settings) {
+    std::unique_ptr<ClosedLoopPort> port(new ClosedLoopPort());
+    Result<void> started = port->restart(settings);
+    if (!started) {
+        return started.error();
+    }
+    return port;
+}
+
+ClosedLoopPort::~ClosedLoopPort() {
+    stop();
+}
+
+std::shared_ptr<const pipeline::LoopSnapshot> ClosedLoopPort::latestSnapshot() const {
+    if (loop_) {
+        if (auto s = loop_->latestSnapshot()) {
+            return s;
+        }
+    }
+    return last_snapshot_;
+}
+
+void ClosedLoopPort::post(pipeline::LoopCommand command) {
+    if (loop_) {
+        loop_->post(std::move(command));
+    }
+}
+
+void ClosedLoopPort::selectRobotAt(PixelVec point_px, double radius_px) {
+    post(pipeline::SelectRobotAt{point_px, radius_px});
+}
+void ClosedLoopPort::clearSelection() {
+    post(pipeline::ClearSelection{});
+}
+void ClosedLoopPort::setTarget(LabVec_um target_um) {
+    post(pipeline::SetTarget{target_um});
+}
+void ClosedLoopPort::setPath(std::vector<LabVec_um> path_um) {
+    post(pipeline::SetPath{std::move(path_um)});
+}
+void ClosedLoopPort::clearGoal() {
+    post(pipeline::ClearGoal{});
+}
+void ClosedLoopPort::arm() {
+    post(pipeline::Arm{});
+}
+void ClosedLoopPort::disarm() {
+    post(pipeline::Disarm{});
+}
+
+void ClosedLoopPort::emergencyStop() noexcept {
+    if (loop_) {
+        loop_->emergencyStop();
+    }
+}
+
+void ClosedLoopPort::stop() {
+    if (loop_) {
+        loop_->stop();
+        if (auto s = loop_->latestSnapshot()) {
+            last_snapshot_ = std::move(s);
+        }
+    }
+}
+
+pipeline::PipelineSettings ClosedLoopPort::settings() const {
+    return settings_;
+}
+
+void ClosedLoopPort::applyControllerSettings(const control::ControllerSettings& settings) {
+    settings_.control = settings;
+    post(pipeline::UpdateControllerSettings{settings});
+}
+
+void ClosedLoopPort::applyDetectorSettings(const vision::DetectorSettings& settings) {
+    settings_.tracking.detector = settings;
+    post(pipeline::UpdateDetectorSettings{settings});
+}
+
+Result<void> ClosedLoopPort::restart(const pipeline::PipelineSettings& settings) {
+    stop();
+    loop_.reset();
+    settings_ = settings;
+    Result<pipeline::Devices> devices = pipeline::openDevices(settings);
+    if (!devices) {
+        return devices.error();
+    }
+    loop_ = std::make_unique<pipeline::ClosedLoop>(std::move(devices.value()), settings);
+    loop_->start();
+    return {};
+}
+
+}  // namespace microsteer::ui

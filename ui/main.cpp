@@ -1,0 +1,85 @@
+// The desktop app's composition root: parse the command line, open the devices, start the
+// loop, show the window. Closing the window stops the loop (coils to zero, threads joined).
+#include <QApplication>
+#include <QScreen>
+#include <QTimer>
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+
+#include "AppOptions.h"
+#include "ClosedLoopPort.h"
+#include "MainWindow.h"
+#include "SnapshotScene.h"
+#include "Theme.h"
+#include "microsteer/pipeline/SettingsJson.h"
+
+using namespace microsteer;
+
+int main(int argc, char** argv) {
+    ui::AppOptions options;
+    try {
+        options = ui::parseAppOptions(std::vector<std::string>(argv + 1, argv + argc));
+    } catch (const ui::AppUsageError& e) {
+        std::cerr << "microsteer: " << e.what() << "\n";
+        return 2;
+    }
+    if (options.help) {
+        std::cout << ui::appUsage();
+        return 0;
+    }
+
+    pipeline::PipelineSettings settings;
+    if (options.config) {
+        Result<pipeline::PipelineSettings> loaded = pipeline::settingsFromJsonFile(*options.config);
+        if (!loaded) {
+            std::cerr << "microsteer: --config " << *options.config << ": "
+                      << loaded.error().message << "\n";
+            return 2;
+        }
+        settings = loaded.value();
+    }
+    if (options.source)
+        settings.source.spec = *options.source;
+    if (options.coils)
+        settings.coils.spec = *options.coils;
+    // On screen the simulated microscope runs at its frame rate, like a camera.
+    settings.simulation.realtime = true;
+
+    QApplication app(argc, argv);
+    QApplication::setOrganizationName("microsteer");
+    QApplication::setApplicationName("microsteer");
+    ui::applyInstrumentTheme(app);
+
+    Result<std::unique_ptr<ui::ClosedLoopPort>> port = ui::ClosedLoopPort::start(settings);
+    if (!port) {
+        std::cerr << "microsteer: cannot start: " << port.error().message << "\n";
+        return 1;
+    }
+    int status = 0;
+    {
+        ui::MainWindow window(*port.value(), ui::buildSnapshotScene);
+        window.setSelectRadius_um(settings.tracking.select_radius_um);
+        window.show();
+        if (options.quit_after_s) {
+            const int after_ms = static_cast<int>(std::lround(*options.quit_after_s * 1000.0));
+            QTimer::singleShot(after_ms, &window, [&] {
+                if (options.screenshot) {
+                    window.refresh();
+                    if (!window.grab().save(QString::fromStdString(*options.screenshot))) {
+                        std::cerr << "microsteer: cannot write the screenshot "
+                                  << *options.screenshot << "\n";
+                        status = 1;
+                    }
+                }
+                window.close();
+            });
+        }
+        const int qt_status = app.exec();
+        if (status == 0)
+            status = qt_status;
+    }
+    port.value()->stop();
+    return status;
+}
