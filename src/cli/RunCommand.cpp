@@ -17,6 +17,7 @@
 #include "microsteer/pipeline/ClosedLoop.h"
 #include "microsteer/pipeline/Devices.h"
 #include "microsteer/pipeline/LockstepRunner.h"
+#include "microsteer/pipeline/SnapshotRecorder.h"
 
 namespace microsteer::cli {
 
@@ -31,7 +32,30 @@ struct RunPlan {
     bool arm{false};
     bool realtime{false};
     std::string write_frames;
+    std::optional<record::RecordingSettings> recording;
 };
+
+// Starts the recorder the plan asks for (or none). Errors name the folder.
+Result<std::unique_ptr<pipeline::SnapshotRecorder>> startRecorder(
+    const RunPlan& plan, const pipeline::PipelineSettings& settings, const std::string& source) {
+    if (!plan.recording)
+        return std::unique_ptr<pipeline::SnapshotRecorder>{};
+    record::RecordingSettings r = *plan.recording;
+    r.source_description = source;
+    return pipeline::SnapshotRecorder::start(r, settings);
+}
+
+void printRecording(std::ostream& out, const pipeline::SnapshotRecorder& recorder,
+                    const Result<void>& stopped) {
+    const record::RecorderStatus s = recorder.status();
+    out << "recorded: " << s.frames_written << " frames, " << s.frames_dropped << " dropped, "
+        << s.bytes_on_disk / 1024 << " KiB in";
+    for (const auto& f : s.files)
+        out << " " << f.string();
+    out << "\n";
+    if (!stopped)
+        out << "recording error: " << stopped.error().message << "\n";
+}
 
 // Writes every processed frame, unannotated, as Motion-JPEG.
 class RawFrameWriter {
@@ -131,6 +155,12 @@ int runLockstep(pipeline::Devices devices, const pipeline::PipelineSettings& set
     if (!plan.write_frames.empty())
         writer.emplace(plan.write_frames);
     const double fps = runner.devices().camera->nominalFps().value_or(30.0);
+    auto recorder = startRecorder(plan, settings, runner.devices().camera->describe());
+    if (!recorder) {
+        err << "microsteer-cli run: " << recorder.error().message << "\n";
+        return 1;
+    }
+    pipeline::LoopSnapshot snapshot;
 
     const SteadyTime start = SteadyClock::now();
     std::optional<double> first_t;
@@ -163,6 +193,10 @@ int runLockstep(pipeline::Devices devices, const pipeline::PipelineSettings& set
                 break;
             }
         }
+        if (recorder.value()) {
+            runner.fillSnapshot(snapshot);
+            recorder.value()->record(snapshot);
+        }
         if (done(plan, runner.framesProcessed(), frame.source_time_s - *first_t))
             break;
     }
@@ -174,6 +208,12 @@ int runLockstep(pipeline::Devices devices, const pipeline::PipelineSettings& set
     totals.latency_median_ms = runner.core().latencies().quantile(0.5);
     totals.latency_p99_ms = runner.core().latencies().quantile(0.99);
     printSummary(out, totals, runner.telemetry(), end_reason);
+    if (recorder.value()) {
+        const Result<void> stopped = recorder.value()->stop();
+        printRecording(out, *recorder.value(), stopped);
+        if (!stopped)
+            status = 1;
+    }
     return status;
 }
 
@@ -183,6 +223,11 @@ int runThreaded(pipeline::Devices devices, const pipeline::PipelineSettings& set
     SignalWatch signals;  // before the threads start, so they inherit the blocked mask
     const ImageToLab image_to_lab = devices.image_to_lab;
     const double fps = devices.camera->nominalFps().value_or(30.0);
+    auto recorder = startRecorder(plan, settings, devices.camera->describe());
+    if (!recorder) {
+        err << "microsteer-cli run: " << recorder.error().message << "\n";
+        return 1;
+    }
     pipeline::ClosedLoop loop(std::move(devices), settings);
     std::optional<RawFrameWriter> writer;
     if (!plan.write_frames.empty())
@@ -230,9 +275,15 @@ int runThreaded(pipeline::Devices devices, const pipeline::PipelineSettings& set
         totals.latency_p99_ms = last->statistics.latency_ms_p99;
     }
     printSummary(out, totals, last ? last->telemetry : TelemetrySample{}, end_reason);
+    bool recording_failed = false;
+    if (recorder.value()) {
+        const Result<void> stopped = recorder.value()->stop();
+        printRecording(out, *recorder.value(), stopped);
+        recording_failed = !stopped;
+    }
     const bool failed = end_reason.find("end of stream") == std::string::npos &&
                         end_reason.rfind("source ", 0) == 0;
-    return (failed || !write_error.empty()) ? 1 : 0;
+    return (failed || recording_failed || !write_error.empty()) ? 1 : 0;
 }
 
 }  // namespace
@@ -253,7 +304,13 @@ int runCommand(const CommandArgs& args, std::ostream& out, std::ostream& err) {
         .option("controller", "MODE", "paper | adaptive")
         .flag("arm", "arm the coils (without it the field stays off)")
         .flag("realtime", "pace a simulated microscope at its frame rate on separate threads")
-        .option("write-frames", "FILE.avi", "write every frame, unannotated, as Motion-JPEG AVI");
+        .option("write-frames", "FILE.avi", "write every frame, unannotated, as Motion-JPEG AVI")
+        .option("record", "FOLDER",
+                "record the annotated video, telemetry CSV, tracks CSV and a JSON sidecar there")
+        .flag("raw", "with --record: also the raw video")
+        .option("format", "NAME",
+                "video format for --record: mjpeg (AVI) | ffv1 (MKV) | h264 (MP4)", "mjpeg")
+        .option("log", "FOLDER", "record telemetry CSV, tracks CSV and the sidecar (no video)");
     if (!p.parse(args, out))
         return 0;
 
@@ -296,6 +353,24 @@ int runCommand(const CommandArgs& args, std::ostream& out, std::ostream& err) {
     plan.realtime = p.given("realtime");
     if (p.given("write-frames"))
         plan.write_frames = p.get("write-frames");
+    if (p.given("record") && p.given("log"))
+        throw UsageError("run: give --record or --log, not both (--record includes the log)");
+    if (p.given("raw") && !p.given("record"))
+        throw UsageError("run: --raw goes with --record");
+    if (p.given("record") || p.given("log")) {
+        record::RecordingSettings r;
+        r.folder = p.given("record") ? p.get("record") : p.get("log");
+        r.annotated_video = p.given("record");
+        r.raw_video = p.given("raw");
+        Result<record::VideoFormat> format = record::parseVideoFormat(p.get("format"));
+        if (!format)
+            throw UsageError("run: --format: " + format.error().message);
+        r.format = format.value();
+        r.container_fps = settings.source.spec == "sim" ? settings.simulation.fps
+                          : settings.source.fps > 0     ? settings.source.fps
+                                                        : 30.0;
+        plan.recording = r;
+    }
     const bool simulated_source = settings.source.spec == "sim";
     settings.simulation.realtime = plan.realtime;
 

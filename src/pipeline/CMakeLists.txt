@@ -6,7 +6,9 @@ add_library(microsteer_pipeline STATIC
   FieldCommanderFactory.cpp
   LockstepRunner.cpp
   LoopCore.cpp
+  OverlayBuilder.cpp
   SettingsJson.cpp
+  SnapshotRecorder.cpp
   TrialHarness.cpp
 )
 target_link_libraries(microsteer_pipeline PUBLIC

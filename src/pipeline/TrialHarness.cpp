@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <sstream>
 #include <stdexcept>
 
 #include "microsteer/core/Angles.h"
@@ -195,8 +196,9 @@ TrialResult runTrial(const TrialConfig& config, int index, std::vector<double>& 
                 break;
             hold_distances.push_back(to_target);
         } else if (elapsed > deadline_s) {
-            result.failure = "not there within " + std::to_string(config.timeout_factor) +
-                             "x the straight-line time";
+            std::ostringstream why;
+            why << "not there within " << config.timeout_factor << "x the straight-line time";
+            result.failure = why.str();
             break;
         }
     }

@@ -57,6 +57,41 @@ TEST(CliRun, WritesTheFramesItProcessed) {
     std::filesystem::remove(path);
 }
 
+TEST(CliRun, RecordsAnnotatedVideoTelemetryTracksAndSidecar) {
+    const auto folder = std::filesystem::temp_directory_path() / "microsteer_cli_record";
+    std::filesystem::remove_all(folder);
+    const Outcome o = runCli(
+        "run --frames 40 --seed 5 --select 639.5,511.5 --target 260.7,176.4 "
+        "--arm --record " +
+        folder.string());
+    ASSERT_EQ(o.status, 0) << o.output;
+    EXPECT_NE(o.output.find("recorded: 40 frames, 0 dropped"), std::string::npos) << o.output;
+    int videos = 0, sidecars = 0, telemetry_rows = -1;
+    for (const auto& entry : std::filesystem::directory_iterator(folder)) {
+        const std::string name = entry.path().filename().string();
+        if (name.ends_with("-annotated.avi"))
+            ++videos;
+        if (name.ends_with(".json"))
+            ++sidecars;
+        if (name.ends_with("-telemetry.csv")) {
+            std::ifstream in(entry.path());
+            std::string line;
+            while (std::getline(in, line))
+                ++telemetry_rows;  // minus the header
+        }
+    }
+    EXPECT_EQ(videos, 1);
+    EXPECT_EQ(sidecars, 1);
+    EXPECT_EQ(telemetry_rows, 40);  // one row per frame
+    std::filesystem::remove_all(folder);
+}
+
+TEST(CliRun, AnUnwritableRecordingFolderIsAnError) {
+    const Outcome o = runCli("run --frames 5 --record /proc/microsteer-cannot-write-here");
+    EXPECT_EQ(o.status, 1) << o.output;
+    EXPECT_NE(o.output.find("/proc/microsteer-cannot-write-here"), std::string::npos) << o.output;
+}
+
 TEST(CliRun, BadFlagsAndValuesAreOneLineErrorsWithStatusTwo) {
     for (const char* args :
          {"run --frobnicate", "run --frames ten", "run --frames -3", "run --controller fast",
@@ -72,6 +107,14 @@ TEST(CliRun, AMissingSourceIsNamedWithStatusOne) {
     const Outcome o = runCli("run --source file:/nonexistent/run.avi --frames 5");
     EXPECT_EQ(o.status, 1) << o.output;
     EXPECT_NE(o.output.find("/nonexistent/run.avi"), std::string::npos) << o.output;
+}
+
+TEST(CliRun, RunsOnAravisFakeGenicamCamera) {
+    // Closed-loop-free: the GenICam path end to end, through Aravis's simulated camera.
+    const Outcome o = runCli("run --source genicam:fake --frames 100");
+    EXPECT_EQ(o.status, 0) << o.output;
+    EXPECT_NE(o.output.find("GenICam"), std::string::npos) << o.output;
+    EXPECT_NE(o.output.find("frames: 100"), std::string::npos) << o.output;
 }
 
 TEST(CliRun, HelpDocumentsEveryFlag) {

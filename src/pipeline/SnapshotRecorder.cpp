@@ -1,0 +1,36 @@
+#include "microsteer/pipeline/SnapshotRecorder.h"
+
+#include "microsteer/pipeline/SettingsJson.h"
+
+namespace microsteer::pipeline {
+
+Result<std::unique_ptr<SnapshotRecorder>> SnapshotRecorder::start(
+    const record::RecordingSettings& recording, const PipelineSettings& settings) {
+    Result<std::unique_ptr<record::Recorder>> recorder =
+        record::Recorder::start(recording, toJson(settings));
+    if (!recorder)
+        return recorder.error();
+    return std::make_unique<SnapshotRecorder>(std::move(recorder.value()),
+                                              recording.annotated_video);
+}
+
+SnapshotRecorder::SnapshotRecorder(std::unique_ptr<record::Recorder> recorder, bool annotated)
+    : recorder_(std::move(recorder)), annotated_(annotated) {}
+
+void SnapshotRecorder::record(const LoopSnapshot& snapshot) {
+    if (!snapshot.frame)
+        return;
+    record::RecordItem item;
+    item.frame = snapshot.frame;
+    item.telemetry = snapshot.telemetry;
+    item.particles = snapshot.particles;
+    item.simulation = snapshot.simulation;
+    if (annotated_) {
+        auto scene = std::make_shared<OverlayScene>();
+        buildOverlayScene(snapshot, style_, *scene);
+        item.overlay = std::move(scene);
+    }
+    recorder_->submit(std::move(item));
+}
+
+}  // namespace microsteer::pipeline
