@@ -209,10 +209,7 @@ void World::step() {
         if (p.kind == ParticleKind::Debris) {
             continue;
         }
-        double dphi = 0.0;
-        if (p.speed_um_s > 0.0 || p.magnetic) {
-            dphi += p.turn_rate_rad_s * h;
-        }
+        double dphi = p.turn_rate_rad_s * h;  // 0 for passive beads
         if (p.magnetic) {
             dphi += settings_.torque_gain_rad_per_s_mT * b_inplane_mT *
                     std::sin(theta_b - p.heading_rad - p.offset_rad) * h;
