@@ -12,3 +12,4 @@ endfunction()
 
 microsteer_add_benchmark(bench_sim SOURCES bench_sim.cpp LIBS microsteer_sim)
 microsteer_add_benchmark(bench_camera SOURCES bench_camera.cpp LIBS microsteer_camera)
+microsteer_add_benchmark(bench_control SOURCES bench_control.cpp LIBS microsteer_control)
