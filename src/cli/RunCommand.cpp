@@ -291,8 +291,9 @@ int runThreaded(pipeline::Devices devices, const pipeline::PipelineSettings& set
 int runCommand(const CommandArgs& args, std::ostream& out, std::ostream& err) {
     ArgParser p("run",
                 "Runs the closed loop headless: capture -> track -> control -> coils, and prints\n"
-                "statistics on exit. With the simulated microscope it runs as fast as the CPU\n"
-                "allows and deterministically from --seed (unless --realtime).\n"
+                "statistics on exit. The simulated microscope, files, image sequences and replays\n"
+                "run frame by frame as fast as the CPU allows (the simulator deterministically\n"
+                "from --seed) unless --realtime; live cameras run on the threaded loop.\n"
                 "Coordinates: --select in pixels; --target and --path in micrometres in image\n"
                 "axes (origin top-left, x right, y down, i.e. pixels x um/px).");
     addDeviceOptions(p);
@@ -371,7 +372,11 @@ int runCommand(const CommandArgs& args, std::ostream& out, std::ostream& err) {
                                                         : 30.0;
         plan.recording = r;
     }
-    const bool simulated_source = settings.source.spec == "sim";
+    // Recorded material (the simulator, files, image sequences, replays) is processed frame by
+    // frame on one thread, so no frame is skipped; live cameras run on the threaded loop.
+    const std::string& spec = settings.source.spec;
+    const bool recorded_material = spec == "sim" || spec.rfind("file:", 0) == 0 ||
+                                   spec.rfind("images:", 0) == 0 || spec.rfind("replay:", 0) == 0;
     settings.simulation.realtime = plan.realtime;
 
     Result<pipeline::Devices> devices = pipeline::openDevices(settings);
@@ -381,7 +386,7 @@ int runCommand(const CommandArgs& args, std::ostream& out, std::ostream& err) {
     }
     err << "source: " << devices.value().camera->describe() << "\n"
         << "coils: " << devices.value().coils->describe() << "\n";
-    if (simulated_source && !plan.realtime)
+    if (recorded_material && !plan.realtime)
         return runLockstep(std::move(devices.value()), settings, plan, out, err);
     return runThreaded(std::move(devices.value()), settings, plan, out, err);
 }

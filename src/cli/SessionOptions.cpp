@@ -11,7 +11,8 @@ void addDeviceOptions(ArgParser& parser) {
     parser.option("config", "FILE", "settings JSON (as the GUI's Session > Export writes)")
         .option("source", "SPEC",
                 "frame source: sim | opencv:N | opencv:PIPELINE | file:PATH | images:PATTERN | "
-                "genicam:ID | genicam:fake",
+                "genicam:ID | genicam:fake | replay:RECORDING (a raw recording's video, sidecar or "
+                "stem)",
                 "sim")
         .option("coils", "SPEC", "coil driver: sim | tty:PATH | usb:VID:PID[:SERIAL]", "sim")
         .option("protocol", "NAME", "amplifier protocol for tty/usb: v1 | serialtransfer", "v1")

@@ -6,6 +6,7 @@
 
 #include "PrimedFrameSource.h"
 #include "microsteer/camera/OpenCameraSource.h"
+#include "microsteer/record/ReplaySource.h"
 #include "microsteer/sim/SimulatedRig.h"
 
 namespace microsteer::pipeline {
@@ -19,11 +20,27 @@ bool isSimulated(const std::string& spec) {
     return spec.empty() || spec == "sim";
 }
 
-Result<Devices> openRealCamera(const PipelineSettings& settings, Devices devices) {
+constexpr std::string_view kReplayScheme = "replay:";
+
+// A camera, a file, an image sequence, or the replay of a raw recording.
+Result<std::unique_ptr<FrameSource>> openSource(const PipelineSettings& settings) {
+    const std::string& spec = settings.source.spec;
+    if (spec.rfind(kReplayScheme, 0) == 0) {
+        // Paced like the recording only when the user watches it in real time.
+        Result<std::unique_ptr<record::ReplaySource>> replay = record::ReplaySource::open(
+            spec.substr(kReplayScheme.size()), record::ReplayOptions{settings.simulation.realtime});
+        if (!replay)
+            return replay.error();
+        return std::unique_ptr<FrameSource>(std::move(replay.value()));
+    }
     CameraSourceOptions options;
     if (settings.source.fps > 0.0)
         options.image_sequence_fps = settings.source.fps;
-    Result<std::unique_ptr<FrameSource>> opened = openCameraSource(settings.source.spec, options);
+    return openCameraSource(spec, options);
+}
+
+Result<Devices> openRealCamera(const PipelineSettings& settings, Devices devices) {
+    Result<std::unique_ptr<FrameSource>> opened = openSource(settings);
     if (!opened)
         return opened.error();
     // The loop needs the image height to place the lab origin: look at the first frame.

@@ -86,6 +86,23 @@ TEST(CliRun, RecordsAnnotatedVideoTelemetryTracksAndSidecar) {
     std::filesystem::remove_all(folder);
 }
 
+TEST(CliRun, ARawRecordingReplaysAsASource) {
+    const auto folder = std::filesystem::temp_directory_path() / "microsteer_cli_replay";
+    std::filesystem::remove_all(folder);
+    ASSERT_EQ(runCli("run --frames 25 --record " + folder.string() + " --raw").status, 0);
+    std::filesystem::path raw;
+    for (const auto& entry : std::filesystem::directory_iterator(folder))
+        if (entry.path().filename().string().ends_with("-raw.avi"))
+            raw = entry.path();
+    ASSERT_FALSE(raw.empty());
+    // Re-tracked offline: every recorded frame comes back, then the end of the source.
+    const Outcome o = runCli("run --source replay:" + raw.string() + " --frames 1000");
+    EXPECT_EQ(o.status, 0) << o.output;
+    EXPECT_NE(o.output.find("frames: 25"), std::string::npos) << o.output;
+    EXPECT_NE(o.output.find("end of the source"), std::string::npos) << o.output;
+    std::filesystem::remove_all(folder);
+}
+
 TEST(CliRun, AnUnwritableRecordingFolderIsAnError) {
     const Outcome o = runCli("run --frames 5 --record /proc/microsteer-cannot-write-here");
     EXPECT_EQ(o.status, 1) << o.output;
