@@ -1,4 +1,9 @@
 # vision: detection and tracking. core + OpenCV imgproc; no Qt, no threads.
-# Placeholder until the first source file lands: then make it STATIC and list the sources.
-add_library(microsteer_vision INTERFACE)
-target_link_libraries(microsteer_vision INTERFACE microsteer_core opencv_core opencv_imgproc)
+add_library(microsteer_vision STATIC
+  BlobDetector.cpp
+  MultiObjectTracker.cpp
+  RobotTracker.cpp
+  TrackUpdate.cpp
+)
+target_link_libraries(microsteer_vision PUBLIC microsteer_core opencv_core opencv_imgproc)
+microsteer_target_defaults(microsteer_vision)

@@ -54,6 +54,7 @@ class BlobDetector {
     double max_diameter_px_;
     double separation_px_;
     int factor_;
+    bool bandpass_;
 
     // Per-call state (members so that steady-state calls do not allocate).
     cv::Mat plane_;       // the selected channel of the region, 8U or 16U

@@ -62,6 +62,12 @@ struct DetectorSettings {
     // measured at full resolution; 0 = automatic (≈ diameter / 5, at least 1).
     int downsample{0};
 
+    // Radial symmetry uses the gradients between these fractions of the diameter from the
+    // centre. The default annulus is the whole bead and its halo; for ring-shaped beads whose
+    // bright centre is off-axis (defocus), excluding the centre (inner ≈ 0.4) follows the ring.
+    double radial_inner_fraction{0.0};
+    double radial_outer_fraction{0.75};
+
     // Cap direction is reported when the centroid–centre offset exceeds this fraction of the
     // radius (below it the estimate is noise).
     double min_cap_offset_fraction{0.02};

@@ -9,6 +9,7 @@
 // tracks; unmatched tracks are remembered for `memory` frames.
 
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "microsteer/core/Vec2.h"
@@ -54,8 +55,15 @@ class MultiObjectTracker {
     void solveCluster(std::span<const int> track_indices, std::span<const int> det_indices,
                       std::span<const Detection> detections);
 
+    struct GreedyLink {
+        double cost;
+        int row;
+        int col;
+    };
+
     MultiObjectTrackerSettings settings_;
     std::vector<Track> tracks_;
+    std::vector<double> track_time_s_;  // when each track was last matched
     std::vector<PixelVec> predicted_;
     std::vector<int> detection_ids_;
     std::vector<int> det_to_track_;  // index into tracks_, -1 = none
@@ -77,6 +85,9 @@ class MultiObjectTracker {
     std::vector<double> minv_;
     std::vector<char> used_;
     std::vector<Track> next_tracks_;
+    std::vector<double> next_time_s_;
+    std::vector<std::pair<int, int>> members_;  // (cluster root, node)
+    std::vector<GreedyLink> greedy_;
 };
 
 }  // namespace microsteer::vision
