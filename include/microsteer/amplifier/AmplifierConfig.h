@@ -17,7 +17,7 @@ enum class AmplifierProtocol { V1, SerialTransfer };
 struct AmplifierConfig {
     AmplifierProtocol protocol{AmplifierProtocol::V1};
     coils::serialtransfer::Layout layout{coils::serialtransfer::Layout::standard()};
-    std::string firmware_name{"microsteer-amp-emu"};
+    std::string firmware_name{"microsteer-emu"};
     std::uint8_t version_major{1};
     std::uint8_t version_minor{0};
     std::uint8_t version_patch{0};
