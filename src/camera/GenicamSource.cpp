@@ -121,7 +121,9 @@ class GenicamSource::Impl {
             thread_.join();
         if (stream_) {
             GErrorHolder error;
-            arv_camera_stop_acquisition(camera_.get(), error.out());
+            // A lost camera would only make this wait for its register-write timeout.
+            if (!lost_)
+                arv_camera_stop_acquisition(camera_.get(), error.out());
             stream_.reset();  // the stream owns and frees its buffers
         }
     }
@@ -362,7 +364,22 @@ class GenicamSource::Impl {
         return startStreaming();
     }
 
+    // A refused ROI leaves the camera's region as it was.
     Result<GenicamRoi> setRoiLocked(const GenicamRoi& roi) {
+        GenicamRoi before;
+        GErrorHolder error;
+        arv_camera_get_region(camera_.get(), &before.x_px, &before.y_px, &before.width_px,
+                              &before.height_px, error.out());
+        Result<GenicamRoi> result = setRoiChecked(roi);
+        if (!result && !error) {
+            GErrorHolder restore;
+            arv_camera_set_region(camera_.get(), before.x_px, before.y_px, before.width_px,
+                                  before.height_px, restore.out());
+        }
+        return result;
+    }
+
+    Result<GenicamRoi> setRoiChecked(const GenicamRoi& roi) {
         ArvCamera* cam = camera_.get();
         GErrorHolder error;
         gint wmin = 0, wmax = 0, hmin = 0, hmax = 0;
@@ -496,6 +513,7 @@ class GenicamSource::Impl {
         SteadyTime last_buffer = SteadyClock::now();
         while (!stop_) {
             if (control_lost_) {
+                lost_ = true;
                 slot_.fail(makeError(ErrorCategory::Disconnected,
                                      name_ + ": control channel lost (unplugged or powered off?); "
                                              "open the source again once it is back"));
@@ -506,6 +524,7 @@ class GenicamSource::Impl {
             if (!buffer) {
                 if (arrival - last_buffer > kSilenceBeforeProbe) {
                     if (!cameraAnswers()) {
+                        lost_ = true;
                         slot_.fail(makeError(ErrorCategory::Disconnected,
                                              name_ + ": no frames and no answer (unplugged?); "
                                                      "open the source again once it is back"));
@@ -573,6 +592,8 @@ class GenicamSource::Impl {
     int buffer_count_;
     gulong control_lost_handler_{0};
     std::atomic<bool> control_lost_{false};
+    // Set by the capture thread once it has reported Disconnected.
+    std::atomic<bool> lost_{false};
 
     // Serialises feature access between the caller's thread and the capture thread's probe.
     std::mutex control_mutex_;

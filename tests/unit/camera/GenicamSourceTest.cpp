@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <arv.h>
+
 #include <opencv2/core.hpp>
 #include <thread>
 
@@ -158,9 +160,11 @@ TEST(GenicamSource, OutOfRangeValuesNameTheFeatureAndRange) {
     ASSERT_FALSE(gain.ok());
     EXPECT_NE(gain.error().message.find("Gain"), std::string::npos);
 
+    ASSERT_TRUE(cam->setRoi({8, 8, 64, 64}).ok());
     auto roi = cam->setRoi({0, 0, 100'000, 64});
     ASSERT_FALSE(roi.ok());
     EXPECT_NE(roi.error().message.find("Width"), std::string::npos);
+    EXPECT_EQ(cam->settings().roi, (GenicamRoi{8, 8, 64, 64}));  // left as it was
 
     auto generic = cam->setFeature("ExposureTime", -1.0);
     ASSERT_FALSE(generic.ok());
@@ -187,6 +191,54 @@ TEST(GenicamSource, CanBeReopenedAfterClosing) {
         ASSERT_TRUE(cam);
         EXPECT_TRUE(cam->grab(milliseconds(3000)).ok()) << "round " << round;
     }
+}
+
+// Aravis's GigE Vision fake camera, served in this process on the loopback interface: a real
+// network camera that the test can "unplug" by destroying it.
+struct GvFakeCamera {
+    struct Unref {
+        void operator()(ArvGvFakeCamera* c) const { g_object_unref(c); }
+    };
+    std::unique_ptr<ArvGvFakeCamera, Unref> camera{arv_gv_fake_camera_new("127.0.0.1", "GV01")};
+    bool running() const { return camera && arv_gv_fake_camera_is_running(camera.get()); }
+};
+
+TEST(GenicamSource, UnplugIsDisconnectedAndTheCameraCanBeReopened) {
+    auto plugged = std::make_unique<GvFakeCamera>();
+    if (!plugged->running()) {
+        GTEST_SKIP() << "cannot serve a GigE fake camera on 127.0.0.1:3956 (port in use?)";
+    }
+    auto cam = GenicamSource::open("127.0.0.1");
+    ASSERT_TRUE(cam.ok()) << cam.error().message;
+    ASSERT_TRUE((*cam)->grab(milliseconds(3000)).ok());
+
+    plugged.reset();  // unplug
+    // Detection: 1.5 s without buffers, then a register read that times out (~2.5 s); the
+    // GigE heartbeat's control-lost comes later still. 30 s only bounds a hang.
+    const auto deadline = SteadyClock::now() + std::chrono::seconds(30);
+    std::optional<Error> error;
+    while (SteadyClock::now() < deadline) {
+        auto frame = (*cam)->grab(milliseconds(500));
+        if (frame.ok())
+            continue;  // frames already in flight
+        if (frame.error().category == ErrorCategory::Timeout)
+            continue;
+        error = frame.error();
+        break;
+    }
+    ASSERT_TRUE(error) << "no Disconnected within 30 s";
+    EXPECT_EQ(error->category, ErrorCategory::Disconnected) << error->message;
+    EXPECT_NE(error->message.find("127.0.0.1"), std::string::npos) << error->message;
+    // It stays disconnected.
+    EXPECT_EQ((*cam)->grab(milliseconds(10)).error().category, ErrorCategory::Disconnected);
+    // Release the old control channel (Aravis waits out its register timeouts: ~7 s).
+    cam = makeError(ErrorCategory::Fatal, "closed");
+
+    plugged = std::make_unique<GvFakeCamera>();  // plugged back in
+    ASSERT_TRUE(plugged->running());
+    auto again = GenicamSource::open("127.0.0.1");
+    ASSERT_TRUE(again.ok()) << again.error().message;
+    EXPECT_TRUE((*again)->grab(milliseconds(3000)).ok());
 }
 
 }  // namespace
