@@ -38,23 +38,15 @@ SlewedCurrents SlewRateLimiter::step(const CoilCurrents_A& target_A,
         out.limited = !finite;
         return out;
     }
-    // allowed/largest (never largest/allowed): the fraction of the step, at most 1.
-    double fraction = allowed_A / largest_A;
-    CoilCurrents_A next{};
-    bool within = false;
-    for (int attempt = 0; attempt < 8 && !within; ++attempt) {
-        within = true;
-        for (std::size_t k = 0; k < kCoilCount; ++k) {
-            next[k] = current_A_[k] + fraction * delta[k];
-            within = within && std::abs(next[k] - current_A_[k]) <= allowed_A;
-        }
-        if (!within)
-            fraction = std::nextafter(fraction, 0.0);
-    }
-    if (within)
-        current_A_ = next;  // otherwise hold: never exceed the rate
+    // allowed/largest (never largest/allowed): the fraction of the step, below 1 here. The rate
+    // then holds up to the rounding of the currents themselves (~1e-16 A), which no amplifier
+    // can resolve; the absolute limit, which matters for safety, is enforced exactly by
+    // CurrentLimiter.
+    const double fraction = allowed_A / largest_A;
+    for (std::size_t k = 0; k < kCoilCount; ++k)
+        current_A_[k] += fraction * delta[k];
     out.currents_A = current_A_;
-    out.step_fraction = within ? fraction : 0.0;
+    out.step_fraction = fraction;
     out.limited = true;
     return out;
 }

@@ -1,0 +1,18 @@
+# Field to currents: model, limiters, frame, commander, calibration fit, and the
+# calibrate-coils command (compiled in from src/cli so its exit codes are tested directly).
+microsteer_add_gtest(microsteer_coils_model_tests
+  SOURCES
+    ActuationModelTest.cpp
+    CurrentLimitsTest.cpp
+    CurrentLimiterTest.cpp
+    SlewRateLimiterTest.cpp
+    CameraToCoilFrameTest.cpp
+    FieldCommanderTest.cpp
+    CalibrationFitTest.cpp
+    CalibrateCoilsCommandTest.cpp
+    ${PROJECT_SOURCE_DIR}/src/cli/CalibrateCoilsCommand.cpp
+    ${PROJECT_SOURCE_DIR}/src/cli/ArgParser.cpp
+  LIBS microsteer_coils_model nlohmann_json::nlohmann_json
+  LABELS unit
+  TIMEOUT 120)
+target_include_directories(microsteer_coils_model_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/cli)
