@@ -17,4 +17,6 @@ int runCommand(const CommandArgs& args, std::ostream& out, std::ostream& err);
 int trialsCommand(const CommandArgs& args, std::ostream& out, std::ostream& err);
 int calibrateCoilsCommand(const CommandArgs& args, std::ostream& out, std::ostream& err);
 
+int listDevicesCommand(const CommandArgs& args, std::ostream& out, std::ostream& err);
+
 }  // namespace microsteer::cli
