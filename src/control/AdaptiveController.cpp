@@ -9,6 +9,7 @@ OffsetEstimatorSettings offsetSettings(const ControllerSettings& s) {
     OffsetEstimatorSettings o;
     o.window_s = s.offset_window_s;
     o.settle_s = s.field_settle_s;
+    o.alignment_90deg_s = s.field_alignment_90deg_s;
     o.field_change_threshold_rad = s.field_change_threshold_rad;
     o.outlier_threshold_rad = s.outlier_threshold_rad;
     o.min_speed_um_s = s.min_speed_um_s;
@@ -36,12 +37,12 @@ void AdaptiveController::setSettings(const ControllerSettings& s) {
     offset_.setSettings(offsetSettings(s));
 }
 
-void AdaptiveController::observe(double time_s, LabVec_um position_um) {
+void AdaptiveController::observe(double time_s, LabVec_um position_um, bool learn_offset) {
     positions_.push(time_s, position_um);
     const int n_max = std::min<int>(s_.adaptive_n_max, static_cast<int>(positions_.capacity()));
     velocity_ = s_.adaptive_n ? positions_.adaptive(s_.target_heading_snr, s_.adaptive_n_min, n_max)
                               : positions_.window(s_.velocity_window_s);
-    if (velocity_.valid) {
+    if (velocity_.valid && learn_offset) {
         offset_.addSample(velocity_.start_time_s, velocity_.end_time_s, velocity_.velocity_um_s,
                           velocity_.heading_snr);
     }

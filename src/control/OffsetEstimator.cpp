@@ -15,6 +15,7 @@ void OffsetEstimator::reset() {
     samples_.clear();
     have_reference_ = false;
     last_change_s_ = -1e300;
+    settled_from_s_ = -1e300;
     has_estimate_ = false;
     estimate_rad_ = 0.0;
     confidence_ = 0.0;
@@ -28,22 +29,45 @@ void OffsetEstimator::setSettings(const OffsetEstimatorSettings& s) {
     s_.capacity = capacity;
 }
 
+double OffsetEstimator::settleFor_s(double turn_rad) const {
+    constexpr double kTolerance = 2.5 * kPi / 180.0;  // half of the 5 deg tolerance
+    const double turn = std::clamp(std::abs(turn_rad), 2.0 * kTolerance, degToRad(175.0));
+    const double scale = std::log(std::tan(turn / 2.0) / std::tan(kTolerance)) /
+                         std::log(1.0 / std::tan(kTolerance));
+    return std::max(s_.settle_s, s_.alignment_90deg_s * scale);
+}
+
 void OffsetEstimator::noteField(double time_s, Vec2 field_direction, bool field_on) {
     fields_.push({time_s, field_direction, field_on});
     if (!field_on) {
         have_reference_ = false;
         last_change_s_ = time_s;
+        settled_from_s_ = std::max(settled_from_s_, time_s + s_.settle_s);
         return;
     }
     if (!have_reference_) {
+        // Switched on: the heading is unknown, so the turn is too. The short settle gets a
+        // first (rough) estimate quickly; outlier rejection and the window refine it.
         have_reference_ = true;
         reference_direction_ = field_direction;
+        anchor_direction_ = field_direction;
         last_change_s_ = time_s;
+        settled_from_s_ = std::max(settled_from_s_, time_s + s_.settle_s);
         return;
     }
-    const double change = std::atan2(reference_direction_.cross(field_direction),
-                                     reference_direction_.dot(field_direction));
-    if (std::abs(change) > s_.field_change_threshold_rad) {
+    auto angleBetween = [](Vec2 a, Vec2 b) { return std::atan2(a.cross(b), a.dot(b)); };
+    if (std::abs(angleBetween(reference_direction_, field_direction)) >
+        s_.field_change_threshold_rad) {
+        if (time_s >= settled_from_s_) {
+            anchor_direction_ = reference_direction_;
+        }
+        // While the estimate is still rough, the big corrections it causes are followed
+        // by the short settle: slightly biased samples beat a rough estimate, and waiting
+        // would leave the robot off course longer.
+        const bool confident = has_estimate_ && confidence_ > 0.5;
+        const double turn = angleBetween(anchor_direction_, field_direction);
+        settled_from_s_ =
+            std::max(settled_from_s_, time_s + (confident ? settleFor_s(turn) : s_.settle_s));
         reference_direction_ = field_direction;
         last_change_s_ = time_s;
     }
@@ -81,7 +105,7 @@ bool OffsetEstimator::addSample(double start_time_s, double end_time_s, LabVec_u
     if (speed < s_.min_speed_um_s || heading_snr < s_.min_sample_snr) {
         return false;
     }
-    if (start_time_s < last_change_s_ + s_.settle_s) {
+    if (start_time_s < settled_from_s_) {
         return false;
     }
     Vec2 field{};

@@ -139,7 +139,8 @@ ControlOutput SteeringController::update(const ControlInput& in) {
     }
     had_valid_ = true;
     last_valid_time_s_ = in.time_s;
-    adaptive_.observe(in.time_s, in.robot_position_um);
+    adaptive_.observe(in.time_s, in.robot_position_um,
+                      phase_ != ControlPhase::Holding || s_.learn_offset_while_holding);
 
     if (!has_goal_ || phase_ == ControlPhase::Done) {
         adaptive_.noteField(in.time_s, {}, false);

@@ -17,8 +17,9 @@ class AdaptiveController {
     void reset();
     void setSettings(const ControllerSettings& s);
 
-    // Feed one valid position (call first in a frame).
-    void observe(double time_s, LabVec_um position_um);
+    // Feed one valid position (call first in a frame); learn_offset=false keeps the offset
+    // estimate as it is (e.g. while holding).
+    void observe(double time_s, LabVec_um position_um, bool learn_offset = true);
     // The robot's position expected when the next field takes effect.
     LabVec_um predictedPosition_um() const;
     // Field direction (unit) that makes the robot move from the predicted position toward

@@ -40,6 +40,12 @@ struct ControllerSettings {
     // Samples whose velocity window starts less than this after a big field change are
     // excluded: the moment needs ~0.5 s at 1 mT to align with a new field direction.
     double field_settle_s{0.2};
+    // Time for the robot to follow a 90 deg turn of the field; bigger turns need longer
+    // (a reversal about twice this). See OffsetEstimatorSettings.
+    double field_alignment_90deg_s{0.5};
+    // While holding, the robot turns all the time and its heading lags the field: no
+    // offset samples are taken then (the estimate from the approach is kept).
+    bool learn_offset_while_holding{false};
     // A field direction change larger than this (relative to the last reference) restarts
     // the settle time.
     double field_change_threshold_rad{degToRad(20.0)};

@@ -14,7 +14,13 @@ namespace microsteer::control {
 
 struct OffsetEstimatorSettings {
     double window_s{4.0};
+    // Minimum settle time after a field change (and after switching on).
     double settle_s{0.2};
+    // Time the robot needs to follow a 90 deg turn of the field (0.5 s at 1 mT for
+    // k = 6 rad/(s mT)). A turn by D needs this x ln(tan(D/2)/tan(2.5 deg)) / ln(1/tan(2.5
+    // deg)) to come within 5 deg: a 180 deg reversal (which starts with no torque at all)
+    // about twice as long as 90 deg, a 20 deg turn less than half.
+    double alignment_90deg_s{0.5};
     double field_change_threshold_rad{0.35};
     double outlier_threshold_rad{0.87};
     double min_speed_um_s{2.0};
@@ -45,8 +51,12 @@ class OffsetEstimator {
     bool hasEstimate() const { return has_estimate_; }
     double estimate_rad() const { return estimate_rad_; }
     double confidence() const { return confidence_; }
-    // Time of the last big field change (or field off): samples need settle_s after it.
+    // Time of the last big field change (or field off).
     double lastFieldChange_s() const { return last_change_s_; }
+    // Velocity windows must start at or after this time to be used.
+    double settledFrom_s() const { return settled_from_s_; }
+    // The settle time for a field turn of turn_rad (>= settle_s).
+    double settleFor_s(double turn_rad) const;
 
   private:
     struct FieldRecord {
@@ -67,7 +77,11 @@ class OffsetEstimator {
     RingBuffer<Sample> samples_;
     bool have_reference_{false};
     Vec2 reference_direction_{};
+    // The direction the robot had settled to before the current run of changes: a
+    // reversal made of several 20-40 deg steps is timed as the whole reversal.
+    Vec2 anchor_direction_{};
     double last_change_s_{-1e300};
+    double settled_from_s_{-1e300};
     bool has_estimate_{false};
     double estimate_rad_{0.0};
     double confidence_{0.0};
