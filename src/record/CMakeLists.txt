@@ -5,6 +5,9 @@ add_library(microsteer_record STATIC
   OverlayPainterCv.cpp
   Recorder.cpp
   RecordingSettings.cpp
+  RunAnalysis.cpp
+  RunPlot.cpp
+  ReplaySource.cpp
   Sidecar.cpp
   Snapshot.cpp
   TelemetryCsv.cpp

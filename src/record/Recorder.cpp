@@ -311,16 +311,20 @@ class Recorder::Impl {
         sidecar_.height_px = size.height;
         sidecar_.raw_channels = image.channels() == 1 ? 1 : 3;
         if (annotated_path_) {
-            auto w = VideoFileWriter::open(*annotated_path_, settings_.format,
-                                           settings_.container_fps, size, true);
+            auto w =
+                VideoFileWriter::open(*annotated_path_, settings_.format, settings_.container_fps,
+                                      size, true, settings_.mjpeg_quality);
             if (!w)
                 return w.error();
             annotated_.emplace(std::move(w.value()));
             addFile(*annotated_path_);
         }
         if (raw_path_) {
+            // OpenCV 4.6's Motion-JPEG encoder fails on grey frames (an assertion in put_bits):
+            // they are written as BGR with equal channels, and replay turns them grey again.
+            const bool colour = image.channels() != 1 || settings_.format == VideoFormat::MjpegAvi;
             auto w = VideoFileWriter::open(*raw_path_, settings_.format, settings_.container_fps,
-                                           size, image.channels() != 1);
+                                           size, colour, settings_.mjpeg_quality);
             if (!w)
                 return w.error();
             raw_.emplace(std::move(w.value()));
@@ -364,7 +368,9 @@ class Recorder::Impl {
             annotated_->write(annotated_bgr_);
         }
         if (raw_) {
-            if (image.depth() == CV_8U && (image.channels() == 1 || image.channels() == 3)) {
+            const bool as_is = image.depth() == CV_8U &&
+                               (raw_->colour() ? image.channels() == 3 : image.channels() == 1);
+            if (as_is) {
                 raw_->write(image);
             } else if (raw_->colour()) {
                 toBgr8(image, raw_scratch_);

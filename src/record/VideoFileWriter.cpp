@@ -24,7 +24,7 @@ int fourcc(VideoFormat format) {
 const char* encoderName(VideoFormat format) {
     switch (format) {
         case VideoFormat::MjpegAvi:
-            return "Motion-JPEG (FFmpeg encoder mjpeg) in AVI";
+            return "Motion-JPEG in AVI (OpenCV's writer)";
         case VideoFormat::Ffv1Mkv:
             return "FFV1 (FFmpeg encoder ffv1) in Matroska";
         case VideoFormat::H264Mp4:
@@ -33,16 +33,27 @@ const char* encoderName(VideoFormat format) {
     return "unknown";
 }
 
+// Motion-JPEG goes through OpenCV's own AVI writer: it hands each frame to the OS within a
+// frame or two, while FFmpeg's AVI muxer holds 256 KiB in its buffer (seconds of small
+// frames), which a kill -9 loses (measured; docs/recording.md).
+int backend(VideoFormat format) {
+    return format == VideoFormat::MjpegAvi ? cv::CAP_OPENCV_MJPEG : cv::CAP_FFMPEG;
+}
+
 }  // namespace
 
 Result<VideoFileWriter> VideoFileWriter::open(const std::filesystem::path& path, VideoFormat format,
-                                              double fps, cv::Size size, bool colour) {
+                                              double fps, cv::Size size, bool colour,
+                                              int mjpeg_quality) {
     VideoFileWriter w;
     w.path_ = path;
     w.size_ = size;
     w.colour_ = colour;
     try {
-        w.writer_.open(path.string(), cv::CAP_FFMPEG, fourcc(format), fps, size, colour);
+        w.writer_.open(path.string(), backend(format), fourcc(format), fps, size, colour);
+        if (w.writer_.isOpened() && format == VideoFormat::MjpegAvi) {
+            w.writer_.set(cv::VIDEOWRITER_PROP_QUALITY, mjpeg_quality);
+        }
     } catch (const cv::Exception& e) {
         return makeError(ErrorCategory::Fatal, std::string("cannot open video ") + path.string() +
                                                    " for " + encoderName(format) + ": " + e.what());
@@ -64,7 +75,7 @@ Result<void> VideoFileWriter::checkEncoder(VideoFormat format,
     {
         cv::VideoWriter w;
         try {
-            ok = w.open(probe.string(), cv::CAP_FFMPEG, fourcc(format), 30.0, cv::Size(64, 64),
+            ok = w.open(probe.string(), backend(format), fourcc(format), 30.0, cv::Size(64, 64),
                         true);
             if (ok)
                 w.write(cv::Mat(64, 64, CV_8UC3, cv::Scalar(0, 0, 0)));

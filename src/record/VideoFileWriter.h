@@ -1,5 +1,6 @@
 #pragma once
-// One video file of a recording, written through OpenCV's FFmpeg back end.
+// One video file of a recording: Motion-JPEG through OpenCV's AVI writer, FFV1 and H.264
+// through OpenCV's FFmpeg back end.
 
 #include <opencv2/videoio.hpp>
 
@@ -14,7 +15,7 @@ class VideoFileWriter {
   public:
     // Opens the file for frames of `size`; `colour` false writes 8-bit grey frames.
     static Result<VideoFileWriter> open(const std::filesystem::path& path, VideoFormat format,
-                                        double fps, cv::Size size, bool colour);
+                                        double fps, cv::Size size, bool colour, int mjpeg_quality);
     // Fails with an Error naming the encoder when this OpenCV/FFmpeg cannot write `format`.
     static Result<void> checkEncoder(VideoFormat format, const std::filesystem::path& folder);
 

@@ -34,6 +34,8 @@ struct RecordingSettings {
     VideoFormat format{VideoFormat::MjpegAvi};
     // The frame rate written into the container (what players use); the source's nominal rate.
     double container_fps{30.0};
+    // JPEG quality 1..100 of Motion-JPEG frames (90: artefacts below the camera noise).
+    int mjpeg_quality{90};
     bool telemetry_csv{true};
     bool tracks_csv{true};
     OverlayVisibility overlay_visibility{};

@@ -1,0 +1,200 @@
+#include "microsteer/pipeline/OverlayBuilder.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <string>
+
+namespace microsteer::pipeline {
+
+namespace {
+
+constexpr double kDegPerRad = 180.0 / std::numbers::pi;
+
+// 1, 2, 5 x 10^n nearest below `length_um`.
+double roundScaleLength_um(double length_um) {
+    if (length_um <= 0.0)
+        return 0.0;
+    const double decade = std::pow(10.0, std::floor(std::log10(length_um)));
+    for (double m : {5.0, 2.0, 1.0}) {
+        if (m * decade <= length_um)
+            return m * decade;
+    }
+    return decade;
+}
+
+std::string formatNumber(double v, int decimals) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+    return buf;
+}
+
+// Polylines are reused slot by slot, so their point buffers keep their capacity from frame
+// to frame; the slots not used this frame are trimmed at the end.
+class PolylineSlots {
+  public:
+    explicit PolylineSlots(std::vector<OverlayPolyline>& lines) : lines_(lines) {}
+    ~PolylineSlots() { lines_.resize(used_); }
+    PolylineSlots(const PolylineSlots&) = delete;
+    PolylineSlots& operator=(const PolylineSlots&) = delete;
+
+    OverlayPolyline& next() {
+        if (used_ == lines_.size())
+            lines_.emplace_back();
+        OverlayPolyline& p = lines_[used_++];
+        p.points_px.clear();
+        p.closed = false;
+        return p;
+    }
+
+  private:
+    std::vector<OverlayPolyline>& lines_;
+    std::size_t used_{0};
+};
+
+double frameWidth_px(const LoopSnapshot& snap) {
+    return snap.frame && !snap.frame->image.empty() ? snap.frame->image.cols : 0.0;
+}
+
+}  // namespace
+
+void buildOverlayScene(const LoopSnapshot& snap, const OverlayStyle& style, OverlayScene& out) {
+    out.circles.clear();
+    out.arrows.clear();
+    out.markers.clear();
+    out.texts.clear();
+    out.scale_bar = {};
+    PolylineSlots polylines(out.polylines);
+    const ImageToLab& map = snap.image_to_lab;
+    const TelemetrySample& t = snap.telemetry;
+
+    for (const ParticleRecord& p : snap.particles) {
+        out.circles.push_back({OverlayLayer::Detections, PixelVec{p.x_px, p.y_px},
+                               style.detection_radius_px, 1.0, style.detection});
+    }
+
+    const bool has_robot =
+        t.track_state == RobotTrackState::Tracking || t.track_state == RobotTrackState::Coasting;
+    if (has_robot) {
+        out.circles.push_back({OverlayLayer::Selection, t.robot_px, style.selection_radius_px,
+                               t.track_state == RobotTrackState::Coasting ? 1.0 : 2.5,
+                               style.selection});
+        OverlayText id;
+        id.layer = OverlayLayer::Selection;
+        id.anchor = OverlayAnchor::Image;
+        id.at_px =
+            t.robot_px + PixelVec{style.selection_radius_px + 3.0, -style.selection_radius_px};
+        id.text = "#" + std::to_string(t.robot_id) +
+                  (t.track_state == RobotTrackState::Coasting ? " (coasting)" : "");
+        id.height_px = style.hud_text_px * 0.8;
+        id.color = style.selection;
+        out.texts.push_back(std::move(id));
+
+        const PixelVec v_px = map.displacementToPixels(t.velocity_um_s * style.velocity_arrow_s);
+        out.arrows.push_back(
+            {OverlayLayer::Velocity, t.robot_px, t.robot_px + v_px, 2.0, style.velocity});
+    }
+
+    if (snap.trail_px.size() >= 2) {
+        OverlayPolyline& trail = polylines.next();
+        trail.layer = OverlayLayer::Trail;
+        trail.points_px.assign(snap.trail_px.begin(), snap.trail_px.end());
+        trail.thickness_px = style.line_px;
+        trail.color = style.trail;
+    }
+
+    // The field's in-plane direction and magnitude (the lab frame is y up: convert).
+    const LabVec_um b_in_plane{t.field_commanded_mT.x, t.field_commanded_mT.y};
+    if (t.field_on && b_in_plane.norm() > 0.0) {
+        // Without a robot the arrow sits in the bottom-right corner, clear of the HUD.
+        const double corner_px = 20.0 + style.field_arrow_px_per_mT * 3.0;
+        const PixelVec origin =
+            has_robot && style.field_arrow_at_robot
+                ? t.robot_px
+                : PixelVec{frameWidth_px(snap) - corner_px, map.imageHeight_px() - corner_px};
+        const PixelVec dir_px = map.displacementToPixels(b_in_plane.normalized()).normalized();
+        const double len_px = b_in_plane.norm() * style.field_arrow_px_per_mT;
+        out.arrows.push_back(
+            {OverlayLayer::Field, origin, origin + dir_px * len_px, 2.0, style.field});
+    }
+
+    if (t.has_target) {
+        out.markers.push_back({OverlayLayer::Target, map.toPixels(t.target_um),
+                               style.target_size_px * 0.6, 1.5, style.target});
+    }
+    if (snap.goal_um) {
+        out.markers.push_back({OverlayLayer::Target, map.toPixels(*snap.goal_um),
+                               style.target_size_px, 2.0, style.target});
+    }
+
+    if (snap.path_nodes_um.size() >= 2) {
+        OverlayPolyline& path = polylines.next();
+        path.layer = OverlayLayer::Path;
+        path.points_px.reserve(snap.path_nodes_um.size());
+        for (LabVec_um n : snap.path_nodes_um)
+            path.points_px.push_back(map.toPixels(n));
+        path.thickness_px = style.line_px;
+        path.color = style.path;
+    }
+    for (std::size_t i = 0; i < snap.path_nodes_um.size(); ++i) {
+        const int idx = static_cast<int>(i);
+        const bool current = idx == t.node_index;
+        const bool reached = t.node_index >= 0 && idx < t.node_index;
+        out.circles.push_back(
+            {OverlayLayer::Path, map.toPixels(snap.path_nodes_um[i]),
+             current ? style.node_radius_px * 1.6 : style.node_radius_px, current ? 2.0 : -1.0,
+             current ? style.path_node_current : (reached ? style.path_node_reached : style.path)});
+    }
+
+    if (snap.planned_path_um.size() >= 2) {
+        OverlayPolyline& planned = polylines.next();
+        planned.layer = OverlayLayer::PlannedPath;
+        planned.points_px.reserve(snap.planned_path_um.size());
+        for (LabVec_um n : snap.planned_path_um)
+            planned.points_px.push_back(map.toPixels(n));
+        planned.thickness_px = style.line_px;
+        planned.color = style.planned_path;
+    }
+
+    for (LabVec_um o : snap.obstacles_um) {
+        out.circles.push_back({OverlayLayer::Obstacles, map.toPixels(o),
+                               map.toPixels(snap.obstacle_radius_um), 1.0, style.obstacle});
+    }
+
+    const double width_px = frameWidth_px(snap);
+    const double bar_um = style.scale_bar_um > 0.0
+                              ? style.scale_bar_um
+                              : roundScaleLength_um(map.toMicrons(width_px / 5.0));
+    if (bar_um > 0.0) {
+        out.scale_bar.length_px = map.toPixels(bar_um);
+        out.scale_bar.label = formatNumber(bar_um, bar_um < 1.0 ? 1 : 0) + " µm";
+        out.scale_bar.color = style.scale_bar;
+    }
+
+    // HUD: top-left status, top-right safety state.
+    OverlayText hud;
+    hud.layer = OverlayLayer::Hud;
+    hud.anchor = OverlayAnchor::TopLeft;
+    hud.at_px = {10.0, 10.0};
+    hud.height_px = style.hud_text_px;
+    hud.color = style.hud;
+    hud.text = formatNumber(snap.statistics.fps, 1) + " fps  latency " +
+               formatNumber(t.loop_latency_ms, 1) + " ms\nmode " +
+               std::string(t.mode.empty() ? "-" : t.mode) + "  offset " +
+               formatNumber(t.offset_estimate_rad * kDegPerRad, 0) + " deg ± " +
+               formatNumber(t.offset_confidence * 100.0, 0) + "%";
+    out.texts.push_back(std::move(hud));
+
+    OverlayText safety;
+    safety.layer = OverlayLayer::Hud;
+    safety.anchor = OverlayAnchor::TopRight;
+    safety.at_px = {10.0, 10.0};
+    safety.height_px = style.hud_text_px;
+    safety.color = t.armed ? style.hud_armed : style.hud;
+    safety.text =
+        std::string(t.armed ? "ARMED" : "DISARMED") + (snap.simulation ? "\nSIMULATION" : "");
+    out.texts.push_back(std::move(safety));
+}
+
+}  // namespace microsteer::pipeline
