@@ -117,6 +117,7 @@ void BrightFieldRenderer::drawBead(const ParticleTruth& particle) {
     const double cap_x = std::cos(cap_angle);
     const double cap_y = std::sin(cap_angle);
     const double cap_sharpness = 3.0 / a;  // the cap boundary spans about a third of a radius
+    const double inv_cap_rim = 1.0 / (std::sqrt(2.0) * 0.15 * a);
 
     for (int row = r0; row <= r1; ++row) {
         float* line = work_.data() + static_cast<std::size_t>(row) * width_px_;
@@ -133,7 +134,10 @@ void BrightFieldRenderer::drawBead(const ParticleTruth& particle) {
             if (janus) {
                 const double side =
                     0.5 * (1.0 + std::tanh((dx * cap_x + dy * cap_y) * cap_sharpness));
-                t *= 1.0 - cap_contrast_ * contrast_ * body * side;
+                // The cap shows where the bead transmits, i.e. inside the rim, which is dark
+                // anyway; keeping it off the rim keeps the edge symmetric for trackers.
+                const double inner = 0.5 * std::erfc((rho - 0.8 * a) * inv_cap_rim);
+                t *= 1.0 - cap_contrast_ * contrast_ * inner * side;
             }
             line[col] *= static_cast<float>(t);
         }
