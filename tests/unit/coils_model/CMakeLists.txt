@@ -16,3 +16,9 @@ microsteer_add_gtest(microsteer_coils_model_tests
   LABELS unit
   TIMEOUT 120)
 target_include_directories(microsteer_coils_model_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/cli)
+
+# Replaces the global operator new to count allocations: its own executable.
+microsteer_add_gtest(microsteer_coils_model_alloc_tests
+  SOURCES NoAllocationTest.cpp
+  LIBS microsteer_coils_model
+  LABELS unit)
