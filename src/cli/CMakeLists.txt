@@ -1,6 +1,7 @@
 # microsteer-cli: headless runner. Uses the pipeline and never Qt.
 add_executable(microsteer-cli
   main.cpp
+  AnalyzeCommand.cpp
   ListDevicesCommand.cpp
   ArgParser.cpp
   DetectCommand.cpp
@@ -12,4 +13,5 @@ add_executable(microsteer-cli
 target_link_libraries(microsteer-cli PRIVATE microsteer_pipeline)
 target_link_libraries(microsteer-cli PRIVATE microsteer_vision opencv_imgcodecs opencv_videoio)
 target_link_libraries(microsteer-cli PRIVATE microsteer_coils)
+target_link_libraries(microsteer-cli PRIVATE microsteer_record)
 microsteer_target_defaults(microsteer-cli)

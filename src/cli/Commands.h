@@ -18,5 +18,6 @@ int trialsCommand(const CommandArgs& args, std::ostream& out, std::ostream& err)
 int calibrateCoilsCommand(const CommandArgs& args, std::ostream& out, std::ostream& err);
 
 int listDevicesCommand(const CommandArgs& args, std::ostream& out, std::ostream& err);
+int analyzeCommand(const CommandArgs& args, std::ostream& out, std::ostream& err);
 
 }  // namespace microsteer::cli

@@ -19,7 +19,7 @@ struct Command {
 };
 
 // Add a line here for every command of Commands.h.
-constexpr std::array<Command, 5> kCommands{{
+constexpr std::array<Command, 6> kCommands{{
     {"detect", "find and link particles in a video or image sequence (CSV out)",
      microsteer::cli::detectCommand},
     {"run", "run the closed loop headless on a source and coils; print statistics",
@@ -30,6 +30,8 @@ constexpr std::array<Command, 5> kCommands{{
      microsteer::cli::calibrateCoilsCommand},
     {"list-devices", "list serial ports and USB devices (VID:PID, strings) usable as coils",
      microsteer::cli::listDevicesCommand},
+    {"analyze", "metrics of a recorded run from its telemetry CSV; --plot writes a PNG",
+     microsteer::cli::analyzeCommand},
 }};
 
 void printUsage(std::ostream& out) {
