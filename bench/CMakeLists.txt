@@ -14,3 +14,11 @@ microsteer_add_benchmark(bench_sim SOURCES bench_sim.cpp LIBS microsteer_sim)
 microsteer_add_benchmark(bench_camera SOURCES bench_camera.cpp LIBS microsteer_camera)
 microsteer_add_benchmark(bench_control SOURCES bench_control.cpp LIBS microsteer_control)
 microsteer_add_benchmark(bench_coils_model SOURCES bench_coils_model.cpp LIBS microsteer_coils_model)
+# vision: features2d only here, for the SimpleBlobDetector baseline.
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs features2d)
+microsteer_add_benchmark(bench_vision SOURCES bench_vision.cpp
+  LIBS microsteer_vision microsteer_sim opencv_imgcodecs opencv_features2d)
+# record: OverlayBuilder.cpp (pipeline) is compiled in so the benchmark draws a real scene.
+microsteer_add_benchmark(bench_record
+  SOURCES bench_record.cpp ${PROJECT_SOURCE_DIR}/src/pipeline/OverlayBuilder.cpp
+  LIBS microsteer_record)
