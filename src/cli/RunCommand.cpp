@@ -146,8 +146,7 @@ bool done(const RunPlan& plan, std::uint64_t frames, double elapsed_s) {
 
 // As fast as the CPU allows, one thread, deterministic: the simulated microscope by default.
 int runLockstep(pipeline::Devices devices, const pipeline::PipelineSettings& settings,
-                const RunPlan& plan, std::ostream& out, std::ostream& err) {
-    SignalWatch signals;
+                const RunPlan& plan, SignalWatch& signals, std::ostream& out, std::ostream& err) {
     const ImageToLab image_to_lab = devices.image_to_lab;
     pipeline::LockstepRunner runner(std::move(devices), settings);
     postPlan(plan, image_to_lab, runner);
@@ -219,8 +218,7 @@ int runLockstep(pipeline::Devices devices, const pipeline::PipelineSettings& set
 
 // The threaded loop, paced by the source (a camera, or the simulator in real time).
 int runThreaded(pipeline::Devices devices, const pipeline::PipelineSettings& settings,
-                const RunPlan& plan, std::ostream& out, std::ostream& err) {
-    SignalWatch signals;  // before the threads start, so they inherit the blocked mask
+                const RunPlan& plan, SignalWatch& signals, std::ostream& out, std::ostream& err) {
     const ImageToLab image_to_lab = devices.image_to_lab;
     const double fps = devices.camera->nominalFps().value_or(30.0);
     auto recorder = startRecorder(plan, settings, devices.camera->describe());
@@ -379,16 +377,19 @@ int runCommand(const CommandArgs& args, std::ostream& out, std::ostream& err) {
                                    spec.rfind("images:", 0) == 0 || spec.rfind("replay:", 0) == 0;
     settings.simulation.realtime = plan.realtime;
 
+    // Before any device starts a thread (the amplifier driver has one), so every thread
+    // inherits the blocked SIGINT/SIGTERM and only the run loop sees them.
+    SignalWatch signals;
     Result<pipeline::Devices> devices = pipeline::openDevices(settings);
     if (!devices) {
         err << "microsteer-cli run: " << devices.error().message << "\n";
         return 1;
     }
-    err << "source: " << devices.value().camera->describe() << "\n"
+    out << "source: " << devices.value().camera->describe() << "\n"
         << "coils: " << devices.value().coils->describe() << "\n";
     if (recorded_material && !plan.realtime)
-        return runLockstep(std::move(devices.value()), settings, plan, out, err);
-    return runThreaded(std::move(devices.value()), settings, plan, out, err);
+        return runLockstep(std::move(devices.value()), settings, plan, signals, out, err);
+    return runThreaded(std::move(devices.value()), settings, plan, signals, out, err);
 }
 
 }  // namespace microsteer::cli

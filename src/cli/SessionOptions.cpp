@@ -16,7 +16,10 @@ void addDeviceOptions(ArgParser& parser) {
                 "sim")
         .option("coils", "SPEC", "coil driver: sim | tty:PATH | usb:VID:PID[:SERIAL]", "sim")
         .option("protocol", "NAME", "amplifier protocol for tty/usb: v1 | serialtransfer", "v1")
-        .option("baud", "N", "serial baud rate for tty coils", "115200")
+        .option(
+            "baud", "N",
+            "serial baud rate for tty coils (0: the protocol's, v1 115200, serialtransfer 500000)",
+            "0")
         .option("um-per-px", "X",
                 "micrometres per pixel of a real camera (the simulator knows its own)")
         .option("fps", "F", "frame rate: the simulated camera's, or an image sequence's timestamps")
@@ -41,8 +44,8 @@ pipeline::PipelineSettings settingsFromOptions(const ArgParser& p) {
         throw UsageError("--protocol must be v1 or serialtransfer, got '" + s.coils.protocol + "'");
     if (p.given("baud")) {
         const long long baud = p.getInt("baud");
-        if (baud <= 0 || baud > 10'000'000)
-            throw UsageError("--baud must be a positive baud rate");
+        if (baud < 0 || baud > 10'000'000)
+            throw UsageError("--baud must be a baud rate (0: the protocol's default)");
         s.coils.baud = static_cast<int>(baud);
     }
     if (p.given("um-per-px")) {

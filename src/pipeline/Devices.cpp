@@ -5,7 +5,9 @@
 #include <stdexcept>
 
 #include "PrimedFrameSource.h"
+#include "WorldMirroringCoils.h"
 #include "microsteer/camera/OpenCameraSource.h"
+#include "microsteer/coils/OpenAmplifier.h"
 #include "microsteer/record/ReplaySource.h"
 #include "microsteer/sim/SimulatedRig.h"
 
@@ -91,9 +93,20 @@ Result<Devices> openDevices(const PipelineSettings& settings) {
     if (sim_coils) {
         devices.coils = std::move(simulated_coils);
     } else {
-        // TODO(lead): the amplifier driver lands with the coil-driver work.
-        return makeError(ErrorCategory::InvalidArgument,
-                         "coils '" + settings.coils.spec + "': not available yet");
+        Result<coils::AmplifierSpec> spec =
+            coils::AmplifierSpec::fromStrings(settings.coils.spec, settings.coils.protocol,
+                                              static_cast<std::uint32_t>(settings.coils.baud));
+        if (!spec)
+            return spec.error();
+        Result<std::unique_ptr<CoilDriver>> amplifier = coils::openAmplifier(spec.value());
+        if (!amplifier)
+            return amplifier.error();
+        if (devices.world) {
+            devices.coils =
+                std::make_unique<WorldMirroringCoils>(std::move(amplifier.value()), devices.world);
+        } else {
+            devices.coils = std::move(amplifier.value());
+        }
     }
     return devices;
 }

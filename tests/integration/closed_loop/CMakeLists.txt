@@ -1,8 +1,16 @@
 microsteer_add_gtest(microsteer_closed_loop_tests
-  SOURCES ClosedLoopTest.cpp TrialHarnessTest.cpp CliRunTest.cpp
+  SOURCES
+    ClosedLoopTest.cpp
+    TrialHarnessTest.cpp
+    CliRunTest.cpp
+    CliEmulatorTest.cpp
+    ${PROJECT_SOURCE_DIR}/tests/integration/coils_pty/ChildProcess.cpp
   LIBS microsteer_pipeline
   LABELS integration
   TIMEOUT 900)
+target_include_directories(microsteer_closed_loop_tests PRIVATE
+  ${PROJECT_SOURCE_DIR}/tests/integration/coils_pty)
 target_compile_definitions(microsteer_closed_loop_tests PRIVATE
-  MICROSTEER_CLI_PATH="$<TARGET_FILE:microsteer-cli>")
-add_dependencies(microsteer_closed_loop_tests microsteer-cli)
+  MICROSTEER_CLI_PATH="$<TARGET_FILE:microsteer-cli>"
+  MICROSTEER_EMULATOR_EXE="$<TARGET_FILE:microsteer-amp-emulator>")
+add_dependencies(microsteer_closed_loop_tests microsteer-cli microsteer-amp-emulator)

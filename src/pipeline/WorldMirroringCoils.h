@@ -1,0 +1,42 @@
+#pragma once
+// The simulated microscope with a real (or emulated) amplifier: the amplifier's measured
+// currents are mirrored into the simulated world, so the robot on screen answers the currents
+// that really left the amplifier, limits, slew, watchdog and faults included. Every call is
+// forwarded unchanged; the mirroring happens when the loop reads the status each frame.
+
+#include <memory>
+
+#include "microsteer/coils/CoilDriver.h"
+#include "microsteer/sim/World.h"
+
+namespace microsteer::pipeline {
+
+class WorldMirroringCoils final : public CoilDriver {
+  public:
+    WorldMirroringCoils(std::unique_ptr<CoilDriver> amplifier, std::shared_ptr<sim::World> world)
+        : amplifier_(std::move(amplifier)), world_(std::move(world)) {}
+    ~WorldMirroringCoils() override { safeStop(); }
+
+    Result<void> arm() override { return amplifier_->arm(); }
+    Result<void> apply(const CoilCurrents_A& currents_A) override {
+        return amplifier_->apply(currents_A);
+    }
+    void safeStop() noexcept override {
+        amplifier_->safeStop();
+        world_->setCoilCurrents(CoilCurrents_A{});
+    }
+    CoilStatus status() const override {
+        CoilStatus s = amplifier_->status();
+        world_->setCoilCurrents(s.connected ? s.measured_A : CoilCurrents_A{});
+        return s;
+    }
+    std::string describe() const override {
+        return amplifier_->describe() + ", mirrored into the simulated world";
+    }
+
+  private:
+    std::unique_ptr<CoilDriver> amplifier_;
+    std::shared_ptr<sim::World> world_;
+};
+
+}  // namespace microsteer::pipeline
