@@ -23,13 +23,15 @@ constexpr int kFailedReadsUntilDisconnected = 10;
 Result<std::unique_ptr<OpenCvCameraSource>> OpenCvCameraSource::open(const Device& device) {
     cv::VideoCapture capture;
     bool opened = false;
+    // Indices and device paths go straight to V4L2: letting OpenCV try every backend in turn
+    // is slower and drags in GStreamer's device probing for nothing.
     if (const int* index = std::get_if<int>(&device)) {
-        opened = capture.open(*index, cv::CAP_ANY);
+        opened = capture.open(*index, cv::CAP_V4L2);
     } else {
         const std::string& text = std::get<std::string>(device);
         // A GStreamer pipeline always links elements with '!'; anything else is a device path.
         opened = capture.open(
-            text, text.find('!') != std::string::npos ? cv::CAP_GSTREAMER : cv::CAP_ANY);
+            text, text.find('!') != std::string::npos ? cv::CAP_GSTREAMER : cv::CAP_V4L2);
     }
     if (!opened || !capture.isOpened()) {
         return makeError(ErrorCategory::Disconnected,
