@@ -1,6 +1,7 @@
 #include "microsteer/control/AdaptiveController.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace microsteer::control {
 namespace {
@@ -42,10 +43,24 @@ void AdaptiveController::observe(double time_s, LabVec_um position_um, bool lear
     const int n_max = std::min<int>(s_.adaptive_n_max, static_cast<int>(positions_.capacity()));
     velocity_ = s_.adaptive_n ? positions_.adaptive(s_.target_heading_snr, s_.adaptive_n_min, n_max)
                               : positions_.window(s_.velocity_window_s);
-    if (velocity_.valid && learn_offset) {
+    if (velocity_.valid && learn_offset && headingSteady()) {
         offset_.addSample(velocity_.start_time_s, velocity_.end_time_s, velocity_.velocity_um_s,
                           velocity_.heading_snr);
     }
+}
+
+bool AdaptiveController::headingSteady() const {
+    if (!(s_.steady_heading_tolerance_rad > 0.0)) {
+        return true;
+    }
+    const VelocityEstimate before =
+        positions_.lastNBefore(velocity_.samples, velocity_.samples - 1);
+    if (!before.valid || before.samples < velocity_.samples) {
+        return false;
+    }
+    const LabVec_um a = before.velocity_um_s;
+    const LabVec_um b = velocity_.velocity_um_s;
+    return std::abs(std::atan2(a.cross(b), a.dot(b))) < s_.steady_heading_tolerance_rad;
 }
 
 LabVec_um AdaptiveController::predictedPosition_um() const {

@@ -12,13 +12,19 @@ void VelocityEstimator::push(double time_s, LabVec_um position_um) {
 }
 
 VelocityEstimate VelocityEstimator::lastN(int n) const {
+    return lastNBefore(n, 0);
+}
+
+VelocityEstimate VelocityEstimator::lastNBefore(int n, int skip) const {
     VelocityEstimate e;
-    const int count = std::min<int>(n, static_cast<int>(history_.size()));
+    skip = std::max(0, skip);
+    const int count = std::min<int>(n, static_cast<int>(history_.size()) - skip);
     if (count < 2) {
         return e;
     }
-    const Sample& first = history_.fromBack(static_cast<std::size_t>(count - 1));
-    const Sample& last = history_.back();
+    const auto k0 = static_cast<std::size_t>(skip);
+    const Sample& first = history_.fromBack(k0 + static_cast<std::size_t>(count - 1));
+    const Sample& last = history_.fromBack(k0);
     const double span_s = last.time_s - first.time_s;
     if (!(span_s > 0.0)) {
         return e;
@@ -36,8 +42,8 @@ VelocityEstimate VelocityEstimator::lastN(int n) const {
     }
     double sum_sq = 0.0;
     for (int i = count - 1; i >= 1; --i) {
-        const Sample& a = history_.fromBack(static_cast<std::size_t>(i));
-        const Sample& b = history_.fromBack(static_cast<std::size_t>(i - 1));
+        const Sample& a = history_.fromBack(k0 + static_cast<std::size_t>(i));
+        const Sample& b = history_.fromBack(k0 + static_cast<std::size_t>(i - 1));
         const double dt = b.time_s - a.time_s;
         if (!(dt > 0.0)) {
             continue;

@@ -36,6 +36,8 @@ class AdaptiveController {
     const OffsetEstimator& offset() const { return offset_; }
 
   private:
+    bool headingSteady() const;
+
     ControllerSettings s_;
     VelocityEstimator positions_;
     OffsetEstimator offset_;

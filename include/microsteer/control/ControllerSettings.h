@@ -46,6 +46,10 @@ struct ControllerSettings {
     // While holding, the robot turns all the time and its heading lags the field: no
     // offset samples are taken then (the estimate from the approach is kept).
     bool learn_offset_while_holding{false};
+    // A sample is used only if the heading is steady: the velocity over the window and over
+    // the window just before it differ by less than this (model-free: catches a robot still
+    // turning after a field change, whatever k is).
+    double steady_heading_tolerance_rad{degToRad(25.0)};
     // A field direction change larger than this (relative to the last reference) restarts
     // the settle time.
     double field_change_threshold_rad{degToRad(20.0)};

@@ -36,6 +36,8 @@ class VelocityEstimator {
 
     // Mean velocity (last - first) / (t_last - t_first) over the newest n positions.
     VelocityEstimate lastN(int n) const;
+    // The same over n positions ending skip_newest positions before the newest one.
+    VelocityEstimate lastNBefore(int n, int skip_newest) const;
     // Over the positions no older than window_s before the newest one.
     VelocityEstimate window(double window_s) const;
     // The smallest n in [n_min, n_max] whose heading SNR reaches target_snr (n_max if none).
