@@ -14,6 +14,15 @@ Result<std::unique_ptr<ClosedLoopPort>> ClosedLoopPort::start(
     return port;
 }
 
+std::unique_ptr<ClosedLoopPort> ClosedLoopPort::start(pipeline::Devices devices,
+                                                      const pipeline::PipelineSettings& settings) {
+    std::unique_ptr<ClosedLoopPort> port(new ClosedLoopPort());
+    port->settings_ = settings;
+    port->loop_ = std::make_unique<pipeline::ClosedLoop>(std::move(devices), settings);
+    port->loop_->start();
+    return port;
+}
+
 ClosedLoopPort::~ClosedLoopPort() {
     stop();
 }

@@ -16,6 +16,9 @@ class ClosedLoopPort : public LoopPort {
     // Opens the devices the settings name and starts the loop.
     static Result<std::unique_ptr<ClosedLoopPort>> start(
         const pipeline::PipelineSettings& settings);
+    // Starts the loop on devices the caller opened (a test wrapping the coil driver).
+    static std::unique_ptr<ClosedLoopPort> start(pipeline::Devices devices,
+                                                 const pipeline::PipelineSettings& settings);
     ~ClosedLoopPort() override;
 
     std::shared_ptr<const pipeline::LoopSnapshot> latestSnapshot() const override;

@@ -81,8 +81,10 @@ MainWindow::MainWindow(LoopPort& loop, SceneBuilder build_scene, QWidget* parent
     buildStatusBar();
 
     connect(view_, &VideoView::robotSelected, this, [this](PixelVec at_px, int particle) {
-        // Re-aim exactly at the detection: the loop then picks that same particle.
-        loop_.selectRobotAt(at_px, 3.0);
+        // Aim at the detection itself: the loop picks the particle nearest to it in its
+        // newest frame, which is this one even if it moved a little since it was shown.
+        loop_.selectRobotAt(at_px,
+                            shown_ ? shown_->image_to_lab.toPixels(select_radius_um_) : 30.0);
         statusBar()->showMessage(tr("Selected robot #%1 — now right-click a target or "
                                     "right-drag a path, then Arm (Ctrl+A)")
                                      .arg(particle),

@@ -29,6 +29,7 @@ class VideoView : public QWidget {
     void show(std::shared_ptr<const pipeline::LoopSnapshot> snapshot, OverlayScene scene);
     const pipeline::LoopSnapshot* snapshot() const { return snapshot_.get(); }
 
+    const OverlayScene& scene() const { return scene_; }
     OverlayVisibility& visibility() { return visibility_; }
     ViewTransform& transform() { return transform_; }
     const ViewTransform& transform() const { return transform_; }

@@ -21,3 +21,14 @@ endfunction()
 microsteer_add_qtest(gui_view_transform SOURCES ViewTransformTest.cpp)
 microsteer_add_qtest(gui_overlay_painter SOURCES OverlayPainterTest.cpp)
 microsteer_add_qtest(gui_main_window SOURCES MainWindowTest.cpp FakeLoop.h LIBS opencv_imgproc)
+microsteer_add_qtest(gui_closed_loop_window SOURCES ClosedLoopWindowTest.cpp LIBS opencv_imgproc
+  TIMEOUT 120)
+
+# The real executable under Xvfb (xvfb-run and xauth come from scripts/deps.sh).
+find_program(XVFB_RUN xvfb-run)
+if(XVFB_RUN)
+  add_test(NAME gui_smoke_xvfb
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/smoke_test.sh $<TARGET_FILE:microsteer>
+            ${CMAKE_CURRENT_BINARY_DIR}/smoke)
+  set_tests_properties(gui_smoke_xvfb PROPERTIES LABELS gui TIMEOUT 60)
+endif()

@@ -178,7 +178,7 @@ class MainWindowTest : public QObject {
     void simulationBadgeIsShown() {
         auto* badge = window_->findChild<QWidget*>("badge");
         QVERIFY(badge != nullptr);
-        QVERIFY(badge->isVisible());
+        QTRY_VERIFY(badge->isVisible());
     }
 
   private:
