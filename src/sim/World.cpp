@@ -132,6 +132,12 @@ void World::placeParticles() {
 void World::setCoilCurrents(const CoilCurrents_A& currents_A) {
     const double effective = time_s() + settings_.actuation_latency_s;
     const std::lock_guard lock(command_mutex_);
+    // A newer command for the same (or an earlier) moment supersedes the queued one, so a loop
+    // that commands faster than the world advances cannot grow the queue.
+    if (!inbox_.empty() && inbox_.back().effective_time_s >= effective) {
+        inbox_.back().currents_A = currents_A;
+        return;
+    }
     inbox_.push_back({effective, currents_A});
 }
 
@@ -154,7 +160,11 @@ void World::advance(double dt_s) {
     {
         const std::lock_guard lock(command_mutex_);
         for (const PendingCommand& c : inbox_) {
-            due_.push_back(c);
+            if (!due_.empty() && due_.back().effective_time_s >= c.effective_time_s) {
+                due_.back().currents_A = c.currents_A;
+            } else {
+                due_.push_back(c);
+            }
         }
         inbox_.clear();
     }

@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
+#include <thread>
 
 #include "microsteer/sim/SimulatedRig.h"
 
@@ -109,6 +111,30 @@ TEST(SimulatedCoils, OvercurrentFaultStopsTheCoilsUntilReArmed) {
     EXPECT_NEAR(rig.world->field_mT().x, 0.0, 1e-12);
     ASSERT_TRUE(rig.coils->arm().ok());
     EXPECT_TRUE(rig.coils->apply(kOneMilliteslaAlongX).ok());
+}
+
+// The loop thread commands while the camera thread advances and renders: no deadlock, and the
+// field ends at the last command.
+TEST(SimulatedCoils, CommandsFromAnotherThreadWhileTheCameraGrabs) {
+    auto rig = makeSimulatedRig(quiet());
+    ASSERT_TRUE(rig.coils->arm().ok());
+    std::atomic<bool> stop{false};
+    std::thread loop([&] {
+        int i = 0;
+        while (!stop.load()) {
+            const double a = 0.001 * (i++ % 1000);
+            EXPECT_TRUE(rig.coils->apply({a, a, 0, 0, 0, 0}).ok());
+        }
+        EXPECT_TRUE(rig.coils->apply({0.5, 0.5, 1.0, 1.0, 0, 0}).ok());
+    });
+    for (int n = 0; n < 30; ++n) {
+        ASSERT_TRUE(rig.camera->grab(std::chrono::milliseconds(1000)).ok());
+    }
+    stop = true;
+    loop.join();
+    rig.world->advance(0.2);
+    EXPECT_NEAR(rig.world->field_mT().x, 0.5, 1e-9);
+    EXPECT_NEAR(rig.world->field_mT().y, 1.0, 1e-9);
 }
 
 }  // namespace
