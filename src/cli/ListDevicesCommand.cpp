@@ -8,6 +8,7 @@
 
 #include "ArgParser.h"
 #include "Commands.h"
+#include "microsteer/camera/GenicamDeviceInfo.h"
 #include "microsteer/coils/DeviceListing.h"
 
 namespace microsteer::cli {
@@ -60,16 +61,32 @@ void printUsbDevices(std::ostream& out) {
 
 // Cameras: the camera module's listing goes here (GenICam via Aravis, OpenCV indices), so
 // that one command shows every device the app can use.
+void printGenicamCameras(std::ostream& out, bool include_fake) {
+    out << "GenICam cameras (open with --source genicam:ID; USB3 Vision and GigE Vision):\n";
+    const auto cameras = listGenicamCameras(include_fake);
+    if (cameras.empty())
+        out << "  none (connected and powered? GigE cameras must be on this host's subnet)\n";
+    for (const auto& c : cameras) {
+        out << "  " << c.id << "  model=\"" << c.vendor << " " << c.model
+            << "\"  serial=" << c.serial << "  interface=" << c.protocol;
+        if (c.protocol == "Fake")
+            out << "  (simulated: open with --source genicam:fake)";
+        out << "\n";
+    }
+}
 
 }  // namespace
 
 int listDevicesCommand(const CommandArgs& args, std::ostream& out, std::ostream& /*err*/) {
     ArgParser parser("list-devices",
-                     "list serial ports and USB devices (VID:PID, strings) usable as coils");
+                     "list serial ports and USB devices (VID:PID, strings) usable as coils, "
+                     "and GenICam cameras");
+    parser.flag("with-fake-camera", "also list Aravis's simulated GenICam camera");
     if (!parser.parse(args, out))
         return 0;
     printSerialPorts(out);
     printUsbDevices(out);
+    printGenicamCameras(out, parser.has("with-fake-camera"));
     return 0;
 }
 
