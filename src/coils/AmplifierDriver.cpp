@@ -104,7 +104,9 @@ std::string AmplifierDriver::describe() const {
 
 CoilStatus AmplifierDriver::status() const {
     const std::lock_guard lock(mutex_);
-    return status_;
+    CoilStatus s = status_;
+    s.armed = s.armed && armed_.load();  // a safeStop() shows at once, before the I/O thread runs
+    return s;
 }
 
 CoilCurrents_A AmplifierDriver::limits_A() const {
@@ -283,13 +285,8 @@ void AmplifierDriver::run() {
         io.armed = false;
         armed_.store(false);
         io.commanded = {};
-        if (protocol_ == WireProtocol::V1) {
-            if (was_armed)
-                send(LinkRequest::SetCurrents, CoilCurrents_A{});
-            send(LinkRequest::Disarm, CoilCurrents_A{});
-        } else {
-            send(LinkRequest::Disarm, CoilCurrents_A{});  // a command of zeros: no watchdog there
-        }
+        // The state first: a stalled port can hold each write for write_timeout, and nobody
+        // may read "armed" meanwhile. Then zeros and DISARM.
         {
             const std::lock_guard lock(mutex_);
             currents_pending_ = false;
@@ -298,6 +295,13 @@ void AmplifierDriver::run() {
             status_.fault_flags |= fault;
             if (!why.empty())
                 status_.message = why;
+        }
+        if (protocol_ == WireProtocol::V1) {
+            if (was_armed)
+                send(LinkRequest::SetCurrents, CoilCurrents_A{});
+            send(LinkRequest::Disarm, CoilCurrents_A{});
+        } else {
+            send(LinkRequest::Disarm, CoilCurrents_A{});  // a command of zeros: no watchdog there
         }
         if (io.arm_sequence) {
             finishArm(makeError(ErrorCategory::Transient, "arming interrupted: " + why));

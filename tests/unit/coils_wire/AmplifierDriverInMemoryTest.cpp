@@ -1,0 +1,232 @@
+// The host driver against the portable amplifier logic over an in-memory link: limits on the
+// wire, safe stop from another thread, unplug, destructor, heartbeat.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <mutex>
+#include <random>
+#include <thread>
+
+#include "microsteer/amplifier/AmplifierCore.h"
+#include "microsteer/coils/AmplifierDriver.h"
+#include "microsteer/coils/InMemoryTransport.h"
+
+namespace {
+
+using namespace std::chrono_literals;
+using namespace microsteer;
+using namespace microsteer::coils;
+
+// The amplifier logic answering every write, on the steady clock.
+struct Peer {
+    std::mutex mutex;
+    amplifier::AmplifierCore amp;
+    std::chrono::steady_clock::time_point start{std::chrono::steady_clock::now()};
+    explicit Peer(amplifier::AmplifierConfig c) : amp(std::move(c)) {}
+    std::chrono::microseconds now() const {
+        return std::chrono::duration_cast<std::chrono::microseconds>(
+            std::chrono::steady_clock::now() - start);
+    }
+    void attach(InMemoryLink& link) {
+        link.setPeer([this](std::span<const std::uint8_t> bytes, InMemoryLink& l) {
+            std::vector<std::uint8_t> out;
+            {
+                const std::lock_guard lock(mutex);
+                amp.receive(bytes, now());
+                amp.tick(now());
+                out = amp.takeOutput();
+            }
+            l.feed(out);
+        });
+    }
+    bool armed() {
+        const std::lock_guard lock(mutex);
+        amp.tick(now());
+        return amp.armed();
+    }
+};
+
+struct Rig {
+    std::shared_ptr<InMemoryLink> link = std::make_shared<InMemoryLink>();
+    std::unique_ptr<Peer> peer;
+    std::unique_ptr<AmplifierDriver> driver;
+
+    explicit Rig(WireProtocol protocol, AmplifierDriverOptions options = {}) {
+        amplifier::AmplifierConfig c;
+        c.protocol = protocol == WireProtocol::V1 ? amplifier::AmplifierProtocol::V1
+                                                  : amplifier::AmplifierProtocol::SerialTransfer;
+        c.noise_sigma_A = 0.0;
+        c.slew_A_per_s = 1e6;
+        peer = std::make_unique<Peer>(c);
+        peer->attach(*link);
+        auto l = link;
+        driver = std::make_unique<AmplifierDriver>(
+            [l]() -> Result<std::unique_ptr<ByteTransport>> {
+                return std::unique_ptr<ByteTransport>(std::make_unique<InMemoryTransport>(l));
+            },
+            protocol, serialtransfer::Layout::standard(), options, "in-memory");
+    }
+};
+
+std::vector<v1::Frame> decodeV1(const std::vector<std::uint8_t>& bytes) {
+    v1::Decoder d;
+    std::vector<v1::Frame> frames;
+    d.feed(bytes, frames);
+    return frames;
+}
+
+template <class Pred>
+bool eventually(std::chrono::milliseconds timeout, Pred pred) {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    while (std::chrono::steady_clock::now() < deadline) {
+        if (pred())
+            return true;
+        std::this_thread::sleep_for(2ms);
+    }
+    return pred();
+}
+
+TEST(AmplifierDriverInMemory, CurrentsOnTheWireNeverExceedTheLimits) {
+    AmplifierDriverOptions o;
+    o.max_current_A.fill(3.0);  // narrower than the amplifier's 5 A: the host limit wins
+    Rig rig(WireProtocol::V1, o);
+    ASSERT_TRUE(rig.driver->waitConnected(5s).ok());
+    EXPECT_DOUBLE_EQ(rig.driver->limits_A()[0], 3.0);
+    ASSERT_TRUE(rig.driver->arm().ok());
+    std::mt19937 rng(42);
+    std::uniform_real_distribution<double> current(-8.0, 8.0);
+    int refused = 0;
+    for (int k = 0; k < 300; ++k) {
+        CoilCurrents_A c{};
+        for (double& x : c)
+            x = current(rng);
+        if (k % 2 == 0) {
+            for (double& x : c)
+                x = std::clamp(x, -3.0, 3.0);  // half within, at the edges too
+        }
+        const auto r = rig.driver->apply(c);
+        if (!r.ok()) {
+            EXPECT_EQ(r.error().category, ErrorCategory::InvalidArgument);
+            ++refused;
+        }
+        if (k % 10 == 0)
+            std::this_thread::sleep_for(1ms);
+    }
+    EXPECT_GT(refused, 100);  // most unclamped random requests exceed 3 A somewhere
+    rig.driver->safeStop();
+    std::this_thread::sleep_for(50ms);
+    std::size_t commands = 0;
+    for (const auto& f : decodeV1(rig.link->written())) {
+        if (f.type != v1::MessageType::SetCurrents)
+            continue;
+        ++commands;
+        const auto mA6 = v1::decodeCurrents(f.payload);
+        ASSERT_TRUE(mA6);
+        for (std::int32_t mA : *mA6)
+            EXPECT_LE(std::abs(mA), 3000);
+    }
+    EXPECT_GT(commands, 0u);
+}
+
+TEST(AmplifierDriverInMemory, SafeStopFromAnotherThreadPutsZerosAndDisarmOnTheWire) {
+    Rig rig(WireProtocol::V1);
+    ASSERT_TRUE(rig.driver->waitConnected(5s).ok());
+    ASSERT_TRUE(rig.driver->arm().ok());
+    ASSERT_TRUE(rig.driver->apply({1, 1, 1, 1, 1, 1}).ok());
+    ASSERT_TRUE(eventually(2s, [&] { return rig.driver->status().commanded_A[0] == 1.0; }));
+    rig.link->written(true);
+    std::thread([&] { rig.driver->safeStop(); }).join();
+    EXPECT_FALSE(rig.driver->status().armed);  // at once: apply() is refused from now on
+    EXPECT_FALSE(rig.driver->apply({1, 1, 1, 1, 1, 1}).ok());
+    ASSERT_TRUE(eventually(2s, [&] {
+        bool zeros = false, disarm = false;
+        for (const auto& f : decodeV1(rig.link->written())) {
+            if (f.type == v1::MessageType::SetCurrents &&
+                *v1::decodeCurrents(f.payload) == v1::Milliamps6{}) {
+                zeros = true;
+            }
+            disarm |= zeros && f.type == v1::MessageType::Disarm;  // zeros first, then DISARM
+        }
+        return disarm;
+    }));
+    EXPECT_TRUE(eventually(2s, [&] { return !rig.peer->armed(); }));
+}
+
+TEST(AmplifierDriverInMemory, HeartbeatKeepsTheAmplifierWatchdogFedWhileIdle) {
+    Rig rig(WireProtocol::V1);
+    ASSERT_TRUE(rig.driver->waitConnected(5s).ok());
+    ASSERT_TRUE(rig.driver->arm().ok());
+    std::this_thread::sleep_for(600ms);  // three watchdog periods without apply()
+    EXPECT_TRUE(rig.peer->armed());
+    EXPECT_TRUE(rig.driver->status().armed);
+}
+
+TEST(AmplifierDriverInMemory, UnplugIsReportedAsDisconnected) {
+    Rig rig(WireProtocol::V1);
+    ASSERT_TRUE(rig.driver->waitConnected(5s).ok());
+    ASSERT_TRUE(rig.driver->arm().ok());
+    rig.link->unplug();
+    ASSERT_TRUE(eventually(2s, [&] { return !rig.driver->status().connected; }));
+    const auto s = rig.driver->status();
+    EXPECT_FALSE(s.armed);
+    EXPECT_NE(s.fault_flags & static_cast<std::uint32_t>(CoilFault::LinkLost), 0u);
+    EXPECT_EQ(rig.driver->apply({}).error().category, ErrorCategory::InvalidArgument);
+    EXPECT_EQ(rig.driver->arm().error().category, ErrorCategory::Disconnected);
+}
+
+TEST(AmplifierDriverInMemory, StalledLinkTimesOutAndSafeStops) {
+    AmplifierDriverOptions o;
+    o.reply_timeout = 100ms;
+    Rig rig(WireProtocol::V1, o);
+    ASSERT_TRUE(rig.driver->waitConnected(5s).ok());
+    ASSERT_TRUE(rig.driver->arm().ok());
+    rig.link->setStalled(true);
+    ASSERT_TRUE(eventually(3s, [&] { return !rig.driver->status().armed; }));
+    EXPECT_NE(rig.driver->status().fault_flags & static_cast<std::uint32_t>(CoilFault::LinkLost),
+              0u);
+}
+
+TEST(AmplifierDriverInMemory, NoAnswerAtAllFailsTheHandshakeWithAMessage) {
+    auto link = std::make_shared<InMemoryLink>();  // nobody on the other side
+    AmplifierDriverOptions o;
+    o.handshake_timeout = 200ms;
+    AmplifierDriver d(
+        [link]() -> Result<std::unique_ptr<ByteTransport>> {
+            return std::unique_ptr<ByteTransport>(std::make_unique<InMemoryTransport>(link));
+        },
+        WireProtocol::V1, serialtransfer::Layout::standard(), o, "nowhere");
+    const auto r = d.waitConnected(5s);
+    ASSERT_FALSE(r.ok());
+    EXPECT_NE(r.error().message.find("HELLO"), std::string::npos) << r.error().message;
+}
+
+TEST(AmplifierDriverInMemory, DestructorSafeStops) {
+    Rig rig(WireProtocol::V1);
+    ASSERT_TRUE(rig.driver->waitConnected(5s).ok());
+    ASSERT_TRUE(rig.driver->arm().ok());
+    ASSERT_TRUE(rig.driver->apply({2, 0, 0, 0, 0, 0}).ok());
+    ASSERT_TRUE(eventually(2s, [&] { return rig.driver->status().commanded_A[0] == 2.0; }));
+    rig.driver.reset();
+    const auto frames = decodeV1(rig.link->written());
+    ASSERT_GE(frames.size(), 2u);
+    EXPECT_EQ(frames.back().type, v1::MessageType::Disarm);
+    EXPECT_FALSE(rig.peer->armed());
+}
+
+TEST(AmplifierDriverInMemory, SerialTransferStopSendsAZeroCommand) {
+    Rig rig(WireProtocol::SerialTransfer);
+    ASSERT_TRUE(rig.driver->waitConnected(5s).ok());
+    ASSERT_TRUE(rig.driver->arm().ok());
+    ASSERT_TRUE(rig.driver->apply({1.5, 0, 0, 0, 0, 0}).ok());
+    ASSERT_TRUE(eventually(2s, [&] {
+        const std::lock_guard lock(rig.peer->mutex);
+        return rig.peer->amp.output_A()[0] == 1.5;
+    }));
+    rig.driver->safeStop();
+    EXPECT_TRUE(eventually(2s, [&] {
+        const std::lock_guard lock(rig.peer->mutex);
+        return rig.peer->amp.output_A()[0] == 0.0;
+    }));
+}
+
+}  // namespace
