@@ -99,69 +99,76 @@ LoopCore::LoopCore(CoilDriver& coils, coils::FieldCommander field_commander,
 }
 
 void LoopCore::handle(const LoopCommand& command, const Frame& current_frame) {
-    std::visit(
-        Overloaded{
-            [&](const SelectRobotAt& c) { selectNearest(current_frame, c.point_px, c.radius_px); },
-            [&](const ClearSelection&) {
-                robot_tracker_.clear();
-                trail_px_.clear();
-                setMessage("");
-            },
-            [&](const SetTarget& c) {
-                controller_.setGoal(control::Goal{c.target_um, {}});
-                goal_um_ = c.target_um;
-                has_goal_ = true;
-                goal_done_ = false;
-            },
-            [&](const SetPath& c) {
-                if (c.path_um.empty())
-                    return;
-                controller_.setGoal(control::Goal{std::nullopt, c.path_um});
-                goal_um_ = c.path_um.back();
-                has_goal_ = true;
-                goal_done_ = false;
-            },
-            [&](const ClearGoal&) {
-                controller_.clearGoal();
-                goal_um_.reset();
-                has_goal_ = false;
-                goal_done_ = false;
-            },
-            [&](const Arm&) {
-                Result<void> armed = coils_.arm();
-                if (!armed) {
-                    armed_ = false;
-                    setMessage("cannot arm the coils: " + armed.error().message);
-                    return;
-                }
-                armed_ = true;
-                disarmed_because_ = FieldOffReason::NotArmed;
-                last_command_time_.reset();
-                setMessage("");
-            },
-            [&](const Disarm&) {
-                coils_.safeStop();
-                armed_ = false;
-                disarmed_because_ = FieldOffReason::NotArmed;
-            },
-            [&](const UpdateControllerSettings& c) {
-                settings_.control = c.settings;
-                controller_.setSettings(c.settings);
-                telemetry_.mode = modeName(c.settings.mode);
-            },
-            [&](const UpdateDetectorSettings& c) {
-                settings_.tracking.detector = c.settings;
-                const vision::DetectorSettings d = detectorFor(settings_, image_to_lab_);
-                detector_ = vision::BlobDetector(d);
-                const bool had = robot_tracker_.hasSelection();
-                const PixelVec at = robot_tracker_.position_px();
-                robot_tracker_ = vision::RobotTracker(d, robotTrackerFor(settings_));
-                if (had)
-                    robot_tracker_.selectAt(at);
-                detections_frame_ = ~0ULL;
-            },
-        },
-        command);
+    std::visit(Overloaded{
+                   [&](const SelectRobotAt& c) {
+                       selectNearest(current_frame, c.point_px, c.radius_px);
+                       // Another robot has another offset: forget the estimate, keep the goal.
+                       controller_.reset();
+                       if (has_goal_)
+                           controller_.setGoal(goal_);
+                   },
+                   [&](const ClearSelection&) {
+                       robot_tracker_.clear();
+                       trail_px_.clear();
+                       setMessage("");
+                   },
+                   [&](const SetTarget& c) {
+                       goal_ = control::Goal{c.target_um, {}};
+                       controller_.setGoal(goal_);
+                       goal_um_ = c.target_um;
+                       has_goal_ = true;
+                       goal_done_ = false;
+                   },
+                   [&](const SetPath& c) {
+                       if (c.path_um.empty())
+                           return;
+                       goal_ = control::Goal{std::nullopt, c.path_um};
+                       controller_.setGoal(goal_);
+                       goal_um_ = c.path_um.back();
+                       has_goal_ = true;
+                       goal_done_ = false;
+                   },
+                   [&](const ClearGoal&) {
+                       controller_.clearGoal();
+                       goal_um_.reset();
+                       has_goal_ = false;
+                       goal_done_ = false;
+                   },
+                   [&](const Arm&) {
+                       Result<void> armed = coils_.arm();
+                       if (!armed) {
+                           armed_ = false;
+                           setMessage("cannot arm the coils: " + armed.error().message);
+                           return;
+                       }
+                       armed_ = true;
+                       disarmed_because_ = FieldOffReason::NotArmed;
+                       last_command_time_.reset();
+                       setMessage("");
+                   },
+                   [&](const Disarm&) {
+                       coils_.safeStop();
+                       armed_ = false;
+                       disarmed_because_ = FieldOffReason::NotArmed;
+                   },
+                   [&](const UpdateControllerSettings& c) {
+                       settings_.control = c.settings;
+                       controller_.setSettings(c.settings);
+                       telemetry_.mode = modeName(c.settings.mode);
+                   },
+                   [&](const UpdateDetectorSettings& c) {
+                       settings_.tracking.detector = c.settings;
+                       const vision::DetectorSettings d = detectorFor(settings_, image_to_lab_);
+                       detector_ = vision::BlobDetector(d);
+                       const bool had = robot_tracker_.hasSelection();
+                       const PixelVec at = robot_tracker_.position_px();
+                       robot_tracker_ = vision::RobotTracker(d, robotTrackerFor(settings_));
+                       if (had)
+                           robot_tracker_.selectAt(at);
+                       detections_frame_ = ~0ULL;
+                   },
+               },
+               command);
 }
 
 void LoopCore::emergencyStop() noexcept {

@@ -78,6 +78,7 @@ class LoopCore {
     bool has_goal_{false};
     bool goal_done_{false};
     std::optional<LabVec_um> goal_um_;
+    control::Goal goal_;  // the current goal, set again after a new selection
     std::optional<SteadyTime> last_command_time_;
     FieldVector_mT last_field_mT_{};
     TelemetrySample telemetry_{};
