@@ -22,3 +22,8 @@ microsteer_add_gtest(microsteer_coils_model_alloc_tests
   SOURCES NoAllocationTest.cpp
   LIBS microsteer_coils_model
   LABELS unit)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # The replaced operator new/delete pair is malloc/free on purpose; GCC (sanitizer builds)
+  # inlines it and reports a mismatch that does not exist.
+  target_compile_options(microsteer_coils_model_alloc_tests PRIVATE -Wno-mismatched-new-delete)
+endif()
