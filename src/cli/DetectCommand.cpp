@@ -236,7 +236,7 @@ int detectCommand(const CommandArgs& args, std::ostream& out, std::ostream& err)
             csv << d.position_px.x << ',' << d.position_px.y << ',' << d.mass << ',' << d.size_px
                 << ',' << d.eccentricity << '\n';
         }
-        out << "frame " << frame << ": " << dets.size() << " detections\n";
+        out << "frame " << frame << ": " << dets.size() << " detections (" << detector.lastCandidateCount() << " candidates)\n";
         total += dets.size();
         ++frame;
     }

@@ -33,6 +33,8 @@ class BlobDetector {
     double lastThreshold() const { return last_threshold_; }
     // The polarity the last call used (resolves Auto).
     Polarity lastPolarity() const { return last_polarity_; }
+    // Candidates (local maxima) the last call measured, before the filters.
+    std::size_t lastCandidateCount() const { return candidates_.size(); }
 
   private:
     struct Candidate {

@@ -1,0 +1,254 @@
+// Speed of the vision part: ROI tracking of the selected robot (on the critical path), full-frame
+// detection of a large simulated frame, and, on the real bulk_water frames, our detector against
+// a tuned cv::SimpleBlobDetector in the same run (with their recall of trackpy's well-focused
+// particles as counters). Everything on one core (cv::setNumThreads(1)).
+
+#include <benchmark/benchmark.h>
+
+#include <opencv2/core.hpp>
+#include <opencv2/features2d.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "microsteer/core/GroundTruth.h"
+#include "microsteer/sim/BrightFieldRenderer.h"
+#include "microsteer/sim/SimulationSettings.h"
+#include "microsteer/vision/BlobDetector.h"
+#include "microsteer/vision/RobotTracker.h"
+
+namespace {
+
+using namespace microsteer;
+using namespace microsteer::vision;
+
+// A simulated frame with a grid of beads (one every 150 px), the robot at the centre.
+cv::Mat simulatedFrame(int width, int height, PixelVec& robot_px) {
+    sim::SimulationSettings s;
+    s.width_px = width;
+    s.height_px = height;
+    const ImageToLab geo = s.imageToLab();
+    sim::BrightFieldRenderer renderer(s);
+    GroundTruth truth;
+    robot_px = PixelVec{width / 2.0 + 0.3, height / 2.0 - 0.2};
+    for (int y = 75; y < height; y += 150) {
+        for (int x = 75; x < width; x += 150) {
+            ParticleTruth p;
+            p.id = static_cast<int>(truth.particles.size()) + 1;
+            p.kind = ParticleKind::OtherSwimmer;
+            p.position_um = geo.toLab(PixelVec{x + 0.37, y - 0.21});
+            p.radius_um = 2.35;
+            truth.particles.push_back(p);
+        }
+    }
+    ParticleTruth robot;
+    robot.position_um = geo.toLab(robot_px);
+    robot.radius_um = 2.35;
+    truth.particles.push_back(robot);
+    cv::Mat image;
+    renderer.render(truth, image);
+    return image;
+}
+
+void BM_RoiTracking(benchmark::State& state) {
+    cv::setNumThreads(1);
+    PixelVec robot;
+    const cv::Mat image =
+        simulatedFrame(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)), robot);
+    RobotTracker tracker{DetectorSettings{}};
+    tracker.selectAt(robot);
+    double t = 0.0;
+    long tracking = 0;
+    for (auto _ : state) {
+        const TrackUpdate u = tracker.update(image, t);
+        t += 1.0 / 30.0;
+        tracking += u.status == TrackStatus::Tracking ? 1 : 0;
+        benchmark::DoNotOptimize(u);
+    }
+    state.counters["tracking_fraction"] =
+        static_cast<double>(tracking) / static_cast<double>(state.iterations());
+}
+BENCHMARK(BM_RoiTracking)->Args({1280, 1024})->Args({2048, 1536})->Unit(benchmark::kMicrosecond);
+
+void BM_FullFrameDetection(benchmark::State& state) {
+    cv::setNumThreads(1);
+    PixelVec robot;
+    const cv::Mat image =
+        simulatedFrame(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)), robot);
+    BlobDetector detector{DetectorSettings{}};
+    std::vector<Detection> dets;
+    for (auto _ : state) {
+        if (!detector.detect(image, dets))
+            state.SkipWithError("detect failed");
+        benchmark::DoNotOptimize(dets.data());
+    }
+    state.counters["detections"] = static_cast<double>(dets.size());
+}
+BENCHMARK(BM_FullFrameDetection)
+    ->Args({2048, 1536})
+    ->Args({1280, 1024})
+    ->Unit(benchmark::kMillisecond);
+
+// ---- bulk_water: ours against SimpleBlobDetector --------------------------------------------
+
+struct BulkWater {
+    std::vector<cv::Mat> green;  // the green plane of each frame (what both detectors see)
+    std::vector<std::vector<PixelVec>> reference;  // walkthrough_filter = 1 rows per frame
+};
+
+const BulkWater* bulkWater() {
+    static const std::unique_ptr<BulkWater> data = []() -> std::unique_ptr<BulkWater> {
+        const char* dir = std::getenv("MICROSTEER_REAL_DATA");
+        if (!dir || !*dir)
+            return nullptr;
+        const std::filesystem::path root = std::filesystem::path(dir) / "bulk_water";
+        auto b = std::make_unique<BulkWater>();  // lives for the whole benchmark run
+        for (int f = 0; f < 100; ++f) {
+            char name[32];
+            std::snprintf(name, sizeof name, "bulk_water_%03d.png", f);
+            const cv::Mat rgba = cv::imread((root / name).string(), cv::IMREAD_UNCHANGED);
+            if (rgba.empty())
+                return nullptr;
+            cv::Mat g;
+            cv::extractChannel(rgba, g, 1);
+            b->green.push_back(g);
+        }
+        b->reference.resize(100);
+        std::ifstream in(root / "reference_trackpy_d11_minmass20_link5_mem3.csv");
+        std::string line;
+        std::getline(in, line);
+        while (std::getline(in, line)) {
+            std::stringstream ss(line);
+            std::vector<double> v;
+            std::string cell;
+            while (std::getline(ss, cell, ','))
+                v.push_back(std::stod(cell));
+            if (v.back() > 0.5)
+                b->reference[static_cast<std::size_t>(v[0])].push_back({v[2], v[3]});
+        }
+        return b;
+    }();
+    return data.get();
+}
+
+// Fraction of the reference particles with a detection within 2 px, and the RMS distance.
+template <class Points>
+void addRecall(const std::vector<PixelVec>& ref, const Points& found, long& hit, long& total,
+               double& sum2) {
+    for (const PixelVec& r : ref) {
+        ++total;
+        double best = 4.0;
+        for (const PixelVec& p : found)
+            best = std::min(best, (p - r).squaredNorm());
+        if (best < 4.0) {
+            ++hit;
+            sum2 += best;
+        }
+    }
+}
+
+DetectorSettings bulkWaterSettings() {
+    DetectorSettings s;
+    s.polarity = Polarity::Dark;
+    s.diameter_px = 11.0;
+    s.um_per_px = 1.0 / 2.85;
+    s.min_diameter_um = 0.3;
+    s.min_separation_px = 7.0;
+    s.refinement = Refinement::MaskedCentroid;
+    s.threshold_sigma = 4.0;
+    s.min_contrast_fraction = 0.01;
+    return s;
+}
+
+void BM_BulkWater_Ours(benchmark::State& state) {
+    cv::setNumThreads(1);
+    const BulkWater* data = bulkWater();
+    if (!data) {
+        state.SkipWithError("MICROSTEER_REAL_DATA is not set: skipping the real-data benchmark");
+        return;
+    }
+    BlobDetector detector(bulkWaterSettings());
+    std::vector<Detection> dets;
+    std::size_t f = 0;
+    for (auto _ : state) {
+        if (!detector.detect(data->green[f], dets))
+            state.SkipWithError("detect failed");
+        benchmark::DoNotOptimize(dets.data());
+        f = (f + 1) % data->green.size();
+    }
+    long hit = 0, total = 0;
+    double sum2 = 0.0;
+    std::vector<PixelVec> pts;
+    for (std::size_t i = 0; i < data->green.size(); ++i) {
+        (void)detector.detect(data->green[i], dets);
+        pts.clear();
+        for (const Detection& d : dets)
+            pts.push_back(d.position_px);
+        addRecall(data->reference[i], pts, hit, total, sum2);
+    }
+    state.counters["recall"] = static_cast<double>(hit) / static_cast<double>(total);
+    state.counters["rms_px"] = std::sqrt(sum2 / static_cast<double>(hit));
+}
+BENCHMARK(BM_BulkWater_Ours)->Unit(benchmark::kMillisecond);
+
+cv::Ptr<cv::SimpleBlobDetector> tunedSimpleBlobDetector() {
+    cv::SimpleBlobDetector::Params p;
+    p.filterByColor = true;
+    p.blobColor = 0;  // dark on light
+    p.minThreshold = 60;
+    p.maxThreshold = 200;
+    p.thresholdStep = 6;
+    p.minRepeatability = 2;
+    p.minDistBetweenBlobs = 4;
+    p.filterByArea = true;
+    p.minArea = 3;
+    p.maxArea = 150;
+    p.filterByCircularity = false;
+    p.filterByConvexity = false;
+    p.filterByInertia = true;
+    p.minInertiaRatio = 0.3f;
+    return cv::SimpleBlobDetector::create(p);
+}
+
+void BM_BulkWater_SimpleBlobDetector(benchmark::State& state) {
+    cv::setNumThreads(1);
+    const BulkWater* data = bulkWater();
+    if (!data) {
+        state.SkipWithError("MICROSTEER_REAL_DATA is not set: skipping the real-data benchmark");
+        return;
+    }
+    auto sbd = tunedSimpleBlobDetector();
+    std::vector<cv::KeyPoint> kps;
+    std::size_t f = 0;
+    for (auto _ : state) {
+        sbd->detect(data->green[f], kps);
+        benchmark::DoNotOptimize(kps.data());
+        f = (f + 1) % data->green.size();
+    }
+    long hit = 0, total = 0;
+    double sum2 = 0.0;
+    std::vector<PixelVec> pts;
+    for (std::size_t i = 0; i < data->green.size(); ++i) {
+        sbd->detect(data->green[i], kps);
+        pts.clear();
+        for (const cv::KeyPoint& k : kps)
+            pts.push_back({k.pt.x, k.pt.y});
+        addRecall(data->reference[i], pts, hit, total, sum2);
+    }
+    state.counters["recall"] = static_cast<double>(hit) / static_cast<double>(total);
+    state.counters["rms_px"] = std::sqrt(sum2 / static_cast<double>(hit));
+}
+BENCHMARK(BM_BulkWater_SimpleBlobDetector)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
