@@ -22,3 +22,6 @@ microsteer_add_benchmark(bench_vision SOURCES bench_vision.cpp
 microsteer_add_benchmark(bench_record
   SOURCES bench_record.cpp ${PROJECT_SOURCE_DIR}/src/pipeline/OverlayBuilder.cpp
   LIBS microsteer_record)
+# coils: link latency over a real pseudo-terminal (round trip, emergency stop to zero on the wire).
+microsteer_add_benchmark(bench_coils_wire SOURCES bench_coils_wire.cpp
+  LIBS microsteer_coils microsteer_amplifier)

@@ -255,8 +255,12 @@ TEST(CoilLinkPtyV1, AmplifierOvercurrentFaultSafeStopsTheHost) {
         (void)d->apply(pattern(0));
         return !s.armed;
     }));
-    const auto s = d->status();
-    EXPECT_NE(s.fault_flags & bit(CoilFault::Overcurrent), 0u) << s.message;
+    // The host may learn of it from a NACK (not armed) before the next STATUS names the
+    // overcurrent; the amplifier's flags reach the status within a few status periods.
+    EXPECT_TRUE(eventually(*d, 2s, [](const microsteer::CoilStatus& s) {
+        return (s.fault_flags & bit(CoilFault::Overcurrent)) != 0;
+    })) << d->status().message;
+    EXPECT_FALSE(d->status().armed);
     EXPECT_TRUE(emu.process->waitForLine("overcurrent", 1s));
     // Explicit re-arm clears the latched fault and works again.
     EXPECT_TRUE(d->arm().ok());
