@@ -27,6 +27,7 @@ class ActuationModel {
 
     // Three ideal Helmholtz pairs: each coil gives mT_per_A_per_coil along its pair's axis,
     // and both coils of a pair add (a positive current in the "-x" coil also pushes +x).
+    // Throws std::invalid_argument for a zero or non-finite gain (start-up configuration).
     static ActuationModel idealHelmholtz(double mT_per_A_per_coil = 0.5);
 
     // Validates the matrix (finite, rank 3, well conditioned). `source` names it in errors.
