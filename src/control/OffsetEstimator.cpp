@@ -73,6 +73,15 @@ void OffsetEstimator::noteField(double time_s, Vec2 field_direction, bool field_
     }
 }
 
+void OffsetEstimator::correctLastField(Vec2 field_direction, bool field_on) {
+    if (fields_.empty()) {
+        return;
+    }
+    FieldRecord& r = fields_.back();
+    r.direction = field_direction;
+    r.on = field_on;
+}
+
 bool OffsetEstimator::meanFieldDirection(double from_s, double to_s, Vec2& out) const {
     // The motion over [from, to] answers to the fields set before each instant: include the
     // record in force at `from` (the newest one at or before it) and all set inside.

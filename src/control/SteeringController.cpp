@@ -130,6 +130,12 @@ ControlOutput SteeringController::idleOutput(ControlPhase phase) const {
 }
 
 ControlOutput SteeringController::update(const ControlInput& in) {
+    if (in.applied_field_mT) {
+        const FieldVector_mT& b = *in.applied_field_mT;
+        const Vec2 planar{b.x, b.y};
+        const bool on = planar.squaredNorm() > 0.0;
+        adaptive_.correctLastField(on ? planar.normalized() : Vec2{}, on);
+    }
     if (!in.robot_valid) {
         adaptive_.noteField(in.time_s, {}, false);
         return idleOutput(has_goal_ ? phase_ : ControlPhase::Idle);

@@ -29,6 +29,8 @@ class AdaptiveController {
     Vec2 fieldDirectionToward(LabVec_um aim_um) const;
     // Record the field actually applied from time_s on (call last in a frame).
     void noteField(double time_s, Vec2 direction, bool on);
+    // The field recorded by the last noteField was in fact this one.
+    void correctLastField(Vec2 direction, bool on) { offset_.correctLastField(direction, on); }
     // The track was lost: drop the velocity history (the offset estimate is kept).
     void trackLost(double time_s);
 

@@ -25,6 +25,10 @@ struct ControlInput {
     // The other detected particles and debris (not the steered robot), for the planner.
     std::span<const LabVec_um> obstacles_um{};
     double obstacle_radius_um{2.35};
+    // The field actually sent to the coils after the previous update (after current and
+    // slew limiting), if the caller knows it. The offset is learnt from the field the robot
+    // really felt: a limiter that delays or scales the request would otherwise bias it.
+    std::optional<FieldVector_mT> applied_field_mT{};
 };
 
 enum class ControlPhase { Idle = 1, Approaching, FollowingPath, Holding, Done };

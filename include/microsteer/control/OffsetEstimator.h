@@ -44,6 +44,9 @@ class OffsetEstimator {
     // frame). field_on=false counts as a change: the robot wanders while the field is off.
     void noteField(double time_s, Vec2 field_direction, bool field_on);
 
+    // The field of the newest noteField() was in fact this one (e.g. after a slew limiter).
+    void correctLastField(Vec2 field_direction, bool field_on);
+
     // One velocity measurement over [start_time_s, end_time_s]. Returns whether it was used.
     bool addSample(double start_time_s, double end_time_s, LabVec_um velocity_um_s,
                    double heading_snr);

@@ -36,6 +36,10 @@ class RingBuffer {
     // 0 = newest.
     const T& fromBack(std::size_t i) const { return (*this)[size_ - 1 - i]; }
     const T& back() const { return fromBack(0); }
+    T& back() {
+        assert(size_ > 0);
+        return data_[(start_ + size_ - 1) % data_.size()];
+    }
 
   private:
     std::vector<T> data_;

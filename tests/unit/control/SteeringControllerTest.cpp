@@ -94,3 +94,54 @@ TEST(SteeringController, LearnsTheOffsetWhileApproaching) {
 
 }  // namespace
 }  // namespace microsteer::control
+
+namespace microsteer::control {
+namespace {
+
+// A coil layer that turns the field at most 30 deg/s toward the request (a slew limit).
+// Without applied_field_mT the controller learns from fields the robot never felt and, in
+// this setting, misses the target for every alpha below (measured); with it, it arrives.
+double runWithSlowField(bool tell_controller, double alpha_deg, unsigned seed,
+                        double* offset_error_deg) {
+    testing::TrialWorld w;
+    w.swimmer.alpha_rad = degToRad(alpha_deg);
+    testing::KinematicSwimmer robot(w.swimmer, {0.0, 0.0}, 0.5, seed);
+    SteeringController c;
+    const LabVec_um target{150.0, 0.0};
+    c.setGoal(Goal{target, {}});
+    double applied_angle = 0.0;
+    constexpr double kMaxStep = degToRad(30.0) / 30.0;
+    for (double t = 0.0; t < 60.0; t += 1.0 / 30.0) {
+        ControlInput in = at(t, robot.measured());
+        if (tell_controller && t > 0.0) {
+            in.applied_field_mT =
+                FieldVector_mT{std::cos(applied_angle), std::sin(applied_angle), 0.0};
+        }
+        const ControlOutput out = c.update(in);
+        if (out.phase == ControlPhase::Holding) {
+            *offset_error_deg =
+                radToDeg(wrapAngle_rad(out.offset_estimate_rad - robot.alpha_rad()));
+            return t;
+        }
+        const double want = std::atan2(out.field_mT.y, out.field_mT.x);
+        applied_angle += std::clamp(wrapAngle_rad(want - applied_angle), -kMaxStep, kMaxStep);
+        robot.advance(1.0 / 30.0, {std::cos(applied_angle), std::sin(applied_angle), 0.0}, true);
+    }
+    *offset_error_deg = 180.0;
+    return 1e9;
+}
+
+TEST(SteeringController, LearnsFromTheAppliedFieldWhenALimiterSlowsIt) {
+    for (const double alpha : {-150.0, -60.0, 45.0, 170.0}) {
+        double error = 0.0;
+        const double t = runWithSlowField(true, alpha, 21, &error);
+        // The straight-line time is 18.75 s; a 30 deg/s slew costs up to ~6 s per
+        // reversal. 3x is the success bound.
+        EXPECT_LT(t, 3.0 * 18.75) << alpha;
+        // The estimate is from the real field, so it is as good as without a limiter.
+        EXPECT_LT(std::abs(error), 8.0) << alpha;
+    }
+}
+
+}  // namespace
+}  // namespace microsteer::control
