@@ -1,8 +1,6 @@
 #pragma once
-// The overlay scene the window draws for a snapshot. The one description of the overlays is
-// pipeline::buildOverlayScene (shared with the annotated recording); until that builder is in
-// the tree this falls back to a minimal scene of the same primitives (detections, selection,
-// trail, velocity, target, path, scale bar, HUD).
+// The overlay scene the window draws for a snapshot: pipeline::buildOverlayScene, the one
+// description of the overlays, shared with the annotated recording.
 
 #include "microsteer/core/OverlayScene.h"
 #include "microsteer/pipeline/LoopSnapshot.h"

@@ -11,7 +11,8 @@ function(microsteer_add_qtest name)
   set_target_properties(${name} PROPERTIES AUTOMOC ON)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE microsteer_ui Qt6::Test ${T_LIBS})
-  target_compile_definitions(${name} PRIVATE MICROSTEER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_compile_definitions(${name} PRIVATE MICROSTEER_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    MICROSTEER_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}")
   microsteer_target_defaults(${name})
   add_test(NAME ${name} COMMAND ${name})
   set_tests_properties(${name} PROPERTIES LABELS gui TIMEOUT ${T_TIMEOUT}

@@ -168,6 +168,8 @@ class ClosedLoopWindowTest : public QObject {
         // around the robot, in the colours the scene gives them.
         window_->refresh();
         const QImage grab = view()->grab().toImage();
+        // Kept as a test artifact (the user guide's session screenshot comes from here).
+        window_->grab().save(QString(MICROSTEER_BINARY_DIR) + "/gui_session.png");
         const OverlayScene& scene = view()->scene();
         const pipeline::LoopSnapshot& now = *view()->snapshot();
         bool saw_target = false;
