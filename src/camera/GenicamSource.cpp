@@ -108,6 +108,10 @@ class GenicamSource::Impl {
             stream_.reset();
             return failure("cannot start acquisition", error);
         }
+        if (arv_camera_is_frame_rate_available(cam, error.out())) {
+            frame_rate_fps_ = arv_camera_get_frame_rate(cam, error.out());
+        }
+        error.out();  // a camera without a readable rate simply has no nominal one
         slot_.clearError();
         slot_.discardPending();
         stop_ = false;
@@ -198,6 +202,7 @@ class GenicamSource::Impl {
         const double taken = arv_camera_get_frame_rate(cam, error.out());
         if (error)
             return failure("cannot read back AcquisitionFrameRate", error);
+        frame_rate_fps_ = taken;
         return taken;
     }
 
@@ -318,8 +323,9 @@ class GenicamSource::Impl {
         return out.str();
     }
 
-    std::optional<double> nominalFps() {
-        const double fps = settings().frame_rate_fps;
+    // Cached: the loop may ask often, and every register read is a network round trip.
+    std::optional<double> nominalFps() const {
+        const double fps = frame_rate_fps_.load();
         if (fps > 0.0)
             return fps;
         return std::nullopt;
@@ -594,6 +600,7 @@ class GenicamSource::Impl {
     std::atomic<bool> control_lost_{false};
     // Set by the capture thread once it has reported Disconnected.
     std::atomic<bool> lost_{false};
+    std::atomic<double> frame_rate_fps_{0.0};
 
     // Serialises feature access between the caller's thread and the capture thread's probe.
     std::mutex control_mutex_;

@@ -93,6 +93,8 @@ TEST(GenicamSource, Streams200FramesWithIncreasingIdsAndTimestamps) {
     settings.frame_rate_fps = 250.0;  // 200 frames in under a second
     auto cam = openFake(settings);
     ASSERT_TRUE(cam);
+    ASSERT_TRUE(cam->nominalFps());
+    EXPECT_NEAR(*cam->nominalFps(), 250.0, 1e-6);
     FramePtr previous;
     for (int i = 0; i < 200; ++i) {
         auto frame = cam->grab(milliseconds(3000));
