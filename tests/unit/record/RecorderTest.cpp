@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
@@ -13,6 +14,7 @@
 #include "RecordTestSupport.h"
 #include "microsteer/core/Version.h"
 #include "microsteer/record/CsvTable.h"
+#include "microsteer/record/Snapshot.h"
 
 namespace microsteer::record {
 namespace {
@@ -294,6 +296,29 @@ TEST(VideoFormat, ParsesNamesAndRejectsUnknownOnes) {
     const auto bad = parseVideoFormat("webm");
     ASSERT_FALSE(bad);
     EXPECT_NE(bad.error().message.find("webm"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace microsteer::record
+
+namespace microsteer::record {
+namespace {
+
+TEST(Snapshot, SavesThePngAndNamesAnUnwritablePath) {
+    test::TempFolder dir("snapshot");
+    cv::Mat bgr;
+    cv::cvtColor(test::syntheticImage(3), bgr, cv::COLOR_GRAY2BGR);
+    const auto png = dir.path() / "snap.png";
+    ASSERT_TRUE(saveSnapshotPng(bgr, png));
+    const cv::Mat back = cv::imread(png.string(), cv::IMREAD_COLOR);
+    ASSERT_EQ(back.size(), bgr.size());
+    EXPECT_EQ(cv::norm(back, bgr, cv::NORM_INF), 0.0) << "PNG is lossless";
+
+    const auto file = dir.path() / "a-file";
+    std::ofstream(file) << "x";
+    const auto bad = saveSnapshotPng(bgr, file / "snap.png");
+    ASSERT_FALSE(bad);
+    EXPECT_NE(bad.error().message.find((file / "snap.png").string()), std::string::npos);
 }
 
 }  // namespace
