@@ -65,7 +65,10 @@ int trialsCommand(const CommandArgs& args, std::ostream& out, std::ostream& err)
         .option("trials", "N", "number of trials", "10")
         .option("seed", "S", "seed of the first trial (trial i uses S+i)", "1")
         .option("speed-um-s", "V", "robot self-propulsion speed", "8")
-        .option("offset-drift-deg-min", "D", "rms drift rate of the hidden magnetic offset", "0")
+        .option("offset-drift-deg-min", "D", "steady drift of the hidden magnetic offset, deg/min",
+                "0")
+        .option("offset-walk-deg-min", "W", "random walk of the hidden offset, rms deg per minute",
+                "0")
         .option("noise-scale", "K", "camera noise, times the default", "1")
         .option("fps", "F", "camera frame rate", "30")
         .option("latency-ms", "L", "extra actuation latency of the coils", "0")
@@ -113,7 +116,8 @@ int trialsCommand(const CommandArgs& args, std::ostream& out, std::ostream& err)
         return v;
     };
     config.speed_um_s = positive("speed-um-s");
-    config.offset_drift_deg_per_min = nonNegative("offset-drift-deg-min");
+    config.offset_drift_deg_per_min = p.getDouble("offset-drift-deg-min");
+    config.offset_walk_deg_per_min = nonNegative("offset-walk-deg-min");
     config.noise_scale = nonNegative("noise-scale");
     config.fps = positive("fps");
     config.latency_ms = nonNegative("latency-ms");

@@ -91,7 +91,8 @@ TrialResult runTrial(const TrialConfig& config, int index, std::vector<double>& 
     world.fps = config.fps;
     world.speed_um_s = config.speed_um_s;
     world.noise_scale = config.noise_scale;
-    world.offset_drift_deg_per_min = config.offset_drift_deg_per_min;
+    world.offset_steady_drift_deg_per_min = config.offset_drift_deg_per_min;
+    world.offset_drift_deg_per_min = config.offset_walk_deg_per_min;
     world.actuation_latency_s = config.latency_ms / 1000.0;
     world.distractor_count = config.distractors;
     world.realtime = false;

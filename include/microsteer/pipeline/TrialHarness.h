@@ -23,7 +23,8 @@ struct TrialConfig {
     std::uint64_t seed{1};
     // The world.
     double speed_um_s{8.0};
-    double offset_drift_deg_per_min{0.0};  // a random walk of this rms rate (see simulation.md)
+    double offset_drift_deg_per_min{0.0};  // a steady drift of the hidden offset, this fast
+    double offset_walk_deg_per_min{0.0};   // plus a random walk of this rms rate (simulation.md)
     double noise_scale{1.0};
     double fps{30.0};
     double latency_ms{0.0};  // actuation latency added by the simulated coils
