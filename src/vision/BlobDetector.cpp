@@ -272,7 +272,8 @@ double BlobDetector::backgroundAt(double x_px, double y_px) const {
 bool BlobDetector::measure(const Candidate& c, Detection& d) {
     // The window holds the object and its halo; measurements use discs around the estimate
     // so that the result does not depend on where the window happens to be cut.
-    const int half = static_cast<int>(std::ceil(0.75 * diameter_px_)) + 1;
+    const int half = bandpass_ ? static_cast<int>(std::ceil(0.5 * diameter_px_)) + 2
+                               : static_cast<int>(std::ceil(0.75 * diameter_px_)) + 1;
     const cv::Rect win = cv::Rect(c.x_px - half, c.y_px - half, 2 * half + 1, 2 * half + 1) &
                          cv::Rect(0, 0, plane_.cols, plane_.rows);
     if (win.width < 3 || win.height < 3)
@@ -400,28 +401,39 @@ bool BlobDetector::measure(const Candidate& c, Detection& d) {
                 grad_y_[static_cast<std::size_t>(y * gw + x)] = 0.5f * (cc + dd - a - b);
             }
         }
+        // 3×3 smoothing once, not per pass.
+        smooth_x_.assign(static_cast<std::size_t>(gw * gh), 0.0f);
+        smooth_y_.assign(static_cast<std::size_t>(gw * gh), 0.0f);
+        for (int y = 1; y < gh - 1; ++y) {
+            for (int x = 1; x < gw - 1; ++x) {
+                float sx = 0.0f;
+                float sy = 0.0f;
+                for (int j = -1; j <= 1; ++j) {
+                    const std::size_t row = static_cast<std::size_t>((y + j) * gw + x);
+                    sx += grad_x_[row - 1] + grad_x_[row] + grad_x_[row + 1];
+                    sy += grad_y_[row - 1] + grad_y_[row] + grad_y_[row + 1];
+                }
+                smooth_x_[static_cast<std::size_t>(y * gw + x)] = sx;
+                smooth_y_[static_cast<std::size_t>(y * gw + x)] = sy;
+            }
+        }
         const double r_fit = settings_.radial_outer_fraction * diameter_px_ + 1.0;
         const double r_inner = settings_.radial_inner_fraction * diameter_px_;
+        const double r_fit2 = r_fit * r_fit;
+        const double r_inner2 = r_inner * r_inner;
         for (int pass = 0; pass < 3; ++pass) {
             double a11 = 0, a12 = 0, a22 = 0, b1 = 0, b2 = 0;
             for (int y = 1; y < gh - 1; ++y) {
                 for (int x = 1; x < gw - 1; ++x) {
                     const double px = x + 0.5;
                     const double py = y + 0.5;
-                    const double dist = std::hypot(px - ex, py - ey);
-                    if (dist > r_fit)
+                    const double dist2 = (px - ex) * (px - ex) + (py - ey) * (py - ey);
+                    if (dist2 > r_fit2 || dist2 < r_inner2)
                         continue;
-                    double gx = 0, gy = 0;
-                    for (int j = -1; j <= 1; ++j) {
-                        for (int i = -1; i <= 1; ++i) {
-                            gx += grad_x_[static_cast<std::size_t>((y + j) * gw + x + i)];
-                            gy += grad_y_[static_cast<std::size_t>((y + j) * gw + x + i)];
-                        }
-                    }
+                    const double gx = smooth_x_[static_cast<std::size_t>(y * gw + x)];
+                    const double gy = smooth_y_[static_cast<std::size_t>(y * gw + x)];
                     const double g2 = gx * gx + gy * gy;
                     if (g2 <= 0)
-                        continue;
-                    if (dist < r_inner)
                         continue;
                     // Weighted by the squared gradient: the edges (where the position
                     // information is) dominate, flat noisy areas do not.

@@ -75,6 +75,8 @@ class BlobDetector {
     std::vector<float> window_;
     std::vector<float> grad_x_;
     std::vector<float> grad_y_;
+    std::vector<float> smooth_x_;
+    std::vector<float> smooth_y_;
     cv::Rect region_;  // region_ in image coordinates
     double polarity_sign_{-1.0};
     double full_scale_{255.0};
