@@ -46,8 +46,10 @@ class ClosedLoop::Impl {
         slot_.wakeUp();
         if (loop_thread_.joinable())
             loop_thread_.join();
-        // The loop thread has ended, so nothing sends currents any more: zero them now.
-        devices_.coils->safeStop();
+        // The loop thread has ended, so nothing sends currents any more: zero them now, and
+        // say so in one last snapshot (observers see the coils as they are now, at zero).
+        core_.shutdown();
+        publishSnapshot(nullptr, /*notify_observer=*/false);
         if (capture_thread_.joinable())
             capture_thread_.join();
     }
@@ -123,7 +125,7 @@ class ClosedLoop::Impl {
         }
     }
 
-    void publishSnapshot(const FramePtr& frame) {
+    void publishSnapshot(const FramePtr& frame, bool notify_observer = true) {
         std::shared_ptr<LoopSnapshot> snapshot = snapshots_.acquire();
         core_.fillSnapshot(*snapshot);
         if (frame)
@@ -136,7 +138,6 @@ class ClosedLoop::Impl {
         snapshot->statistics.frames_dropped = slot_.dropped() + devices_.camera->droppedFrames();
         if (!end_message_.empty())
             snapshot->message = end_message_;
-        snapshot->statistics.recording_frames_dropped = recording_dropped_.load();
         ++frames_processed_;
         snapshot->statistics.frames_processed = frames_processed_;
         updateFps(*snapshot);
@@ -145,7 +146,7 @@ class ClosedLoop::Impl {
             std::lock_guard lock(snapshot_mutex_);
             snapshot_ = published;
         }
-        if (observer_)
+        if (observer_ && notify_observer)
             observer_(published);
     }
 
@@ -182,7 +183,6 @@ class ClosedLoop::Impl {
     std::function<void(const std::shared_ptr<const LoopSnapshot>&)> observer_;
 
     std::string end_message_;
-    std::atomic<std::uint64_t> recording_dropped_{0};
     std::uint64_t frames_processed_{0};
     SteadyTime fps_window_start_{};
     std::uint64_t fps_window_frames_{0};

@@ -143,7 +143,7 @@ void LoopCore::handle(const LoopCommand& command, const Frame& current_frame) {
                        }
                        armed_ = true;
                        disarmed_because_ = FieldOffReason::NotArmed;
-                       last_command_time_.reset();
+                       last_command_source_time_s_.reset();
                        setMessage("");
                    },
                    [&](const Disarm&) {
@@ -181,6 +181,18 @@ void LoopCore::emergencyStop() noexcept {
     telemetry_.currents_commanded_A = {};
     last_field_mT_ = {};
     message_ = "emergency stop: coils at zero; arm again to continue";
+}
+
+void LoopCore::shutdown() noexcept {
+    coils_.safeStop();
+    armed_ = false;
+    disarmed_because_ = FieldOffReason::NotArmed;
+    telemetry_.armed = false;
+    telemetry_.field_on = false;
+    telemetry_.field_off_reason = FieldOffReason::NotArmed;
+    telemetry_.currents_commanded_A = {};
+    telemetry_.field_commanded_mT = {};
+    last_field_mT_ = {};
 }
 
 void LoopCore::ensureDetections(const Frame& frame) {
@@ -272,6 +284,9 @@ const TelemetrySample& LoopCore::steer(const Frame& frame, SteadyTime available_
         in.robot_valid = tracked;
         in.obstacles_um = obstacles_um_;
         in.obstacle_radius_um = settings_.control.robot_radius_um;
+        // The field the robot really felt since the last frame (after the limits), so the
+        // offset is learnt from it rather than from what was asked.
+        in.applied_field_mT = last_field_mT_;
         out = controller_.update(in);
         t.phase = phaseName(out.phase);
         t.offset_estimate_rad = out.offset_estimate_rad;
@@ -309,9 +324,13 @@ const TelemetrySample& LoopCore::steer(const Frame& frame, SteadyTime available_
         reason = FieldOffReason::TrackCoasting;
 
     // 4. Command the coils.
-    const SteadyTime now = SteadyClock::now();
+    // The slew limit counts the source's time between commands, not the wall clock: in
+    // lockstep a simulated frame takes a millisecond of CPU but a frame period of world time.
     if (reason == FieldOffReason::None) {
-        const auto dt = last_command_time_ ? now - *last_command_time_ : SteadyClock::duration{};
+        const double dt_s = last_command_source_time_s_
+                                ? std::max(0.0, frame.source_time_s - *last_command_source_time_s_)
+                                : 0.0;
+        const auto dt = std::chrono::duration_cast<SteadyClock::duration>(Seconds(dt_s));
         const coils::CommandedCurrents c = field_commander_.command(out.field_mT, dt);
         if (Result<void> r = coils_.apply(c.currents_A); !r) {
             coils_.safeStop();
@@ -328,7 +347,7 @@ const TelemetrySample& LoopCore::steer(const Frame& frame, SteadyTime available_
     } else {
         commandZero();
     }
-    last_command_time_ = now;
+    last_command_source_time_s_ = frame.source_time_s;
     t.armed = armed_;
     t.field_on = reason == FieldOffReason::None;
     t.field_off_reason = reason;

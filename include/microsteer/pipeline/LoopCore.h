@@ -34,6 +34,8 @@ class LoopCore {
     void handle(const LoopCommand& command, const Frame& current_frame);
     // Zero and disarm at once. The next steer() keeps the field off until an Arm command.
     void emergencyStop() noexcept;
+    // The loop has ended: zero and disarm, and let the telemetry say so.
+    void shutdown() noexcept;
 
     // The critical path. `available_at` is when the frame reached the loop; the latency is
     // measured from there to the coil command.
@@ -79,7 +81,7 @@ class LoopCore {
     bool goal_done_{false};
     std::optional<LabVec_um> goal_um_;
     control::Goal goal_;  // the current goal, set again after a new selection
-    std::optional<SteadyTime> last_command_time_;
+    std::optional<double> last_command_source_time_s_;
     FieldVector_mT last_field_mT_{};
     TelemetrySample telemetry_{};
     LatencyWindow latencies_;

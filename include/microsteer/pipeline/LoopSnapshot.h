@@ -23,7 +23,6 @@ struct LoopStatistics {
     double fps{0.0};                  // processed frames per second, recent
     double latency_ms_median{0.0};    // frame available -> coil command, recent window
     double latency_ms_p99{0.0};
-    std::uint64_t recording_frames_dropped{0};
 };
 
 struct LoopSnapshot {

@@ -23,8 +23,8 @@ struct SourceSettings {
 struct CoilSettings {
     // "sim" | "tty:/dev/ttyACM0" | "usb:VID:PID[:serial]"
     std::string spec{"sim"};
-    std::string protocol{"v1"};  // "v1" | "serialtransfer"
-    int baud{0};  // 0: the protocol's default (v1 115200, serialtransfer 500000)
+    std::string protocol{"v1"};    // "v1" | "serialtransfer"
+    int baud{0};                   // 0: the protocol's default (v1 115200, serialtransfer 500000)
     std::string calibration_file;  // empty: ideal Helmholtz pairs
     coils::CurrentLimits limits{};
     double camera_rotation_deg{0.0};  // image axes -> coil axes
