@@ -8,6 +8,8 @@ add_library(microsteer_ui STATIC
   AppOptions.h
   ClosedLoopPort.cpp
   ClosedLoopPort.h
+  ControlPanel.cpp
+  ControlPanel.h
   CurrentBars.cpp
   CurrentBars.h
   FrameImage.cpp
@@ -23,6 +25,8 @@ add_library(microsteer_ui STATIC
   SnapshotScene.h
   Theme.cpp
   Theme.h
+  TrackingPanel.cpp
+  TrackingPanel.h
   VideoView.cpp
   VideoView.h
   ViewTransform.cpp

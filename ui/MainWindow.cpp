@@ -17,8 +17,10 @@
 #include <numbers>
 #include <utility>
 
+#include "ControlPanel.h"
 #include "CurrentBars.h"
 #include "PlotsPanel.h"
+#include "TrackingPanel.h"
 #include "VideoView.h"
 
 namespace microsteer::ui {
@@ -272,8 +274,22 @@ void MainWindow::buildDocks() {
     resizeDocks({plots}, {220}, Qt::Vertical);
     resizeDocks({coils}, {330}, Qt::Horizontal);
 
+    auto* control = new QDockWidget(tr("Control"), this);
+    control->setObjectName("ControlDock");
+    control_ = new ControlPanel(loop_, control);
+    control->setWidget(control_);
+    addDockWidget(Qt::LeftDockWidgetArea, control);
+    connect(control_, &ControlPanel::armRequested, arm_action_, &QAction::trigger);
+    connect(control_, &ControlPanel::disarmRequested, disarm_action_, &QAction::trigger);
+
+    auto* tracking = new QDockWidget(tr("Tracking"), this);
+    tracking->setObjectName("TrackingDock");
+    tracking_ = new TrackingPanel(loop_, tracking);
+    tracking->setWidget(tracking_);
+    addDockWidget(Qt::LeftDockWidgetArea, tracking);
+
     QMenu* panels = menuBar()->addMenu(tr("&Panels"));
-    for (QDockWidget* dock : {coils, state, plots}) {
+    for (QDockWidget* dock : {coils, state, plots, control, tracking}) {
         panels->addAction(dock->toggleViewAction());
     }
 }

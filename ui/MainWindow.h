@@ -22,6 +22,8 @@ namespace microsteer::ui {
 class VideoView;
 class CurrentBars;
 class PlotsPanel;
+class ControlPanel;
+class TrackingPanel;
 
 // Fills the overlay scene for a snapshot (pipeline::buildOverlayScene in the app).
 using SceneBuilder = std::function<void(const pipeline::LoopSnapshot&, OverlayScene&)>;
@@ -39,6 +41,8 @@ class MainWindow : public QMainWindow {
     void setSelectRadius_um(double radius_um) { select_radius_um_ = radius_um; }
     QAction* emergencyStopAction() const { return stop_action_; }
     QAction* armAction() const { return arm_action_; }
+    ControlPanel* controlPanel() const { return control_; }
+    TrackingPanel* trackingPanel() const { return tracking_; }
 
   signals:
     void closed();
@@ -77,6 +81,8 @@ class MainWindow : public QMainWindow {
     QLabel* robot_label_{nullptr};
     CurrentBars* bars_{nullptr};
     PlotsPanel* plots_{nullptr};
+    ControlPanel* control_{nullptr};
+    TrackingPanel* tracking_{nullptr};
 };
 
 }  // namespace microsteer::ui

@@ -1,0 +1,137 @@
+// The Control and Tracking docks on a fake loop: each edit reaches the loop's settings, the
+// fields the panels do not show are kept, and the docks' Arm button arms.
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDockWidget>
+#include <QDoubleSpinBox>
+#include <QPushButton>
+#include <QSpinBox>
+#include <QStandardPaths>
+#include <QtTest>
+
+#include "ControlPanel.h"
+#include "FakeLoop.h"
+#include "MainWindow.h"
+#include "TrackingPanel.h"
+
+using namespace microsteer;
+using namespace microsteer::ui;
+using microsteer::ui::test::FakeLoop;
+using microsteer::ui::test::makeSnapshot;
+
+class PanelsTest : public QObject {
+    Q_OBJECT
+  private slots:
+    void initTestCase() { QStandardPaths::setTestModeEnabled(true); }
+
+    void init() {
+        loop_ = std::make_unique<FakeLoop>();
+        loop_->snapshot = makeSnapshot({{100.0, 120.0}});
+        // A value no panel shows, so the test sees it is carried through an edit.
+        loop_->session.control.hold_release_um = 33.0;
+        loop_->session.tracking.detector.max_eccentricity = 0.45;
+        window_ = std::make_unique<MainWindow>(*loop_, nullptr);
+        window_->show();
+        QVERIFY(QTest::qWaitForWindowExposed(window_.get()));
+    }
+    void cleanup() { window_.reset(); }
+
+    void docksExist() {
+        QVERIFY(window_->findChild<QDockWidget*>("ControlDock"));
+        QVERIFY(window_->findChild<QDockWidget*>("TrackingDock"));
+    }
+
+    void fieldMagnitudeReachesTheLoop() {
+        auto* field = window_->controlPanel()->findChild<QDoubleSpinBox*>("fieldMagnitude");
+        QVERIFY(field);
+        QCOMPARE(field->value(), loop_->session.control.field_magnitude_mT);
+        field->setValue(2.5);
+        QCOMPARE(loop_->session.control.field_magnitude_mT, 2.5);
+        QCOMPARE(loop_->session.control.hold_release_um, 33.0);
+    }
+
+    void modeFollowingAndPlannerReachTheLoop() {
+        ControlPanel* panel = window_->controlPanel();
+        auto* mode = panel->findChild<QComboBox*>("controlMode");
+        auto* following = panel->findChild<QComboBox*>("pathFollowing");
+        auto* end = panel->findChild<QComboBox*>("endOfPath");
+        auto* planner = panel->findChild<QCheckBox*>("planner");
+        auto* n = panel->findChild<QSpinBox*>("paperN");
+        QVERIFY(mode && following && end && planner && n);
+        mode->setCurrentIndex(mode->findData(static_cast<int>(control::ControllerMode::Paper)));
+        QCOMPARE(loop_->session.control.mode, control::ControllerMode::Paper);
+        QVERIFY(n->isEnabled());
+        n->setValue(17);
+        QCOMPARE(loop_->session.control.paper_window_n, 17);
+        following->setCurrentIndex(
+            following->findData(static_cast<int>(control::PathFollowing::NodeByNode)));
+        QCOMPARE(loop_->session.control.path_following, control::PathFollowing::NodeByNode);
+        end->setCurrentIndex(end->findData(static_cast<int>(control::EndOfPath::Stop)));
+        QCOMPARE(loop_->session.control.end_of_path, control::EndOfPath::Stop);
+        planner->setChecked(!loop_->session.control.planner_enabled);
+        QCOMPARE(loop_->session.control.planner_enabled, planner->isChecked());
+        auto* arrival = panel->findChild<QDoubleSpinBox*>("arrivalThreshold");
+        arrival->setValue(6.5);
+        QCOMPARE(loop_->session.control.arrival_threshold_um, 6.5);
+    }
+
+    void everyControlHasATooltip() {
+        for (QWidget* panel : {static_cast<QWidget*>(window_->controlPanel()),
+                               static_cast<QWidget*>(window_->trackingPanel())}) {
+            for (auto* w : panel->findChildren<QWidget*>()) {
+                if (w->objectName().isEmpty() || w->objectName().startsWith("qt_"))
+                    continue;
+                QVERIFY2(!w->toolTip().isEmpty(), qPrintable(w->objectName()));
+            }
+        }
+    }
+
+    void armAndDisarmButtons() {
+        auto* arm = window_->controlPanel()->findChild<QPushButton*>("armButton");
+        auto* disarm = window_->controlPanel()->findChild<QPushButton*>("disarmButton");
+        QVERIFY(arm && disarm);
+        arm->click();
+        QVERIFY(loop_->armed);
+        disarm->click();
+        QVERIFY(!loop_->armed);
+    }
+
+    void trackingReachesTheLoop() {
+        TrackingPanel* panel = window_->trackingPanel();
+        auto* polarity = panel->findChild<QComboBox*>("polarity");
+        auto* automatic = panel->findChild<QCheckBox*>("autoThreshold");
+        auto* threshold = panel->findChild<QDoubleSpinBox*>("threshold");
+        auto* min_d = panel->findChild<QDoubleSpinBox*>("minDiameter");
+        auto* max_d = panel->findChild<QDoubleSpinBox*>("maxDiameter");
+        QVERIFY(polarity && automatic && threshold && min_d && max_d);
+        polarity->setCurrentIndex(polarity->findData(static_cast<int>(vision::Polarity::Bright)));
+        QCOMPARE(loop_->session.tracking.detector.polarity, vision::Polarity::Bright);
+        automatic->setChecked(false);
+        QVERIFY(threshold->isEnabled());
+        threshold->setValue(23.0);
+        QCOMPARE(loop_->session.tracking.detector.threshold.value_or(-1.0), 23.0);
+        automatic->setChecked(true);
+        QVERIFY(!loop_->session.tracking.detector.threshold.has_value());
+        min_d->setValue(2.0);
+        max_d->setValue(8.0);
+        QCOMPARE(loop_->session.tracking.detector.min_diameter_um.value_or(-1.0), 2.0);
+        QCOMPARE(loop_->session.tracking.detector.max_diameter_um.value_or(-1.0), 8.0);
+        QCOMPARE(loop_->session.tracking.detector.max_eccentricity, 0.45);
+    }
+
+    void setSettingsDoesNotEchoToTheLoop() {
+        control::ControllerSettings s;
+        s.field_magnitude_mT = 3.25;
+        const double before = loop_->session.control.field_magnitude_mT;
+        window_->controlPanel()->setSettings(s);
+        QCOMPARE(loop_->session.control.field_magnitude_mT, before);
+        QCOMPARE(window_->controlPanel()->settings().field_magnitude_mT, 3.25);
+    }
+
+  private:
+    std::unique_ptr<FakeLoop> loop_;
+    std::unique_ptr<MainWindow> window_;
+};
+
+QTEST_MAIN(PanelsTest)
+#include "PanelsTest.moc"
