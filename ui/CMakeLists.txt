@@ -21,6 +21,8 @@ add_library(microsteer_ui STATIC
   OverlayPainterQt.h
   PlotsPanel.cpp
   PlotsPanel.h
+  SessionFile.cpp
+  SessionFile.h
   SnapshotScene.cpp
   SnapshotScene.h
   Theme.cpp

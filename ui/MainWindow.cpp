@@ -3,6 +3,7 @@
 #include <QAction>
 #include <QCloseEvent>
 #include <QDockWidget>
+#include <QFileDialog>
 #include <QFormLayout>
 #include <QLabel>
 #include <QMenuBar>
@@ -20,6 +21,7 @@
 #include "ControlPanel.h"
 #include "CurrentBars.h"
 #include "PlotsPanel.h"
+#include "SessionFile.h"
 #include "TrackingPanel.h"
 #include "VideoView.h"
 
@@ -179,6 +181,25 @@ void MainWindow::buildActions() {
     }
     loop_menu->addSeparator();
     loop_menu->addAction(quit);
+
+    QMenu* session_menu = menuBar()->addMenu(tr("&Session"));
+    auto* export_action = session_menu->addAction(tr("&Export settings…"));
+    export_action->setToolTip(tr("Save the session's settings as JSON (the CLI's --config)"));
+    connect(export_action, &QAction::triggered, this, [this] {
+        const QString path = QFileDialog::getSaveFileName(
+            this, tr("Export settings"), QStringLiteral("microsteer-settings.json"),
+            tr("JSON (*.json)"));
+        if (!path.isEmpty())
+            exportSettingsTo(path);
+    });
+    auto* import_action = session_menu->addAction(tr("&Import settings…"));
+    import_action->setToolTip(tr("Apply settings from a JSON file (the CLI's --config)"));
+    connect(import_action, &QAction::triggered, this, [this] {
+        const QString path = QFileDialog::getOpenFileName(this, tr("Import settings"), QString(),
+                                                          tr("JSON (*.json)"));
+        if (!path.isEmpty())
+            importSettingsFrom(path);
+    });
 
     QMenu* view_menu = menuBar()->addMenu(tr("&View"));
     auto* fit = new QAction(tr("&Fit to window"), this);
@@ -386,6 +407,8 @@ void MainWindow::showSnapshot(const std::shared_ptr<const pipeline::LoopSnapshot
                     true);
     } else if (estop_latched_) {
         showMessage(kStopMessage, true);
+    } else if (!session_error_.isEmpty()) {
+        showMessage(session_error_, true);
     } else {
         showMessage({}, false);
     }
@@ -401,6 +424,37 @@ void MainWindow::showMessage(const QString& text, bool is_error) {
                                       "font-weight:bold"
                                     : "background:#2b3a4a;color:#e6eef7;padding:6px 10px");
     banner_->show();
+}
+
+bool MainWindow::exportSettingsTo(const QString& path) {
+    if (auto done = exportSettings(loop_, path); !done) {
+        session_error_ = tr("Export failed: %1").arg(QString::fromStdString(done.error().message));
+        showMessage(session_error_, true);
+        return false;
+    }
+    session_error_.clear();
+    showMessage({}, false);
+    statusBar()->showMessage(tr("Settings exported to %1").arg(path), 5000);
+    return true;
+}
+
+bool MainWindow::importSettingsFrom(const QString& path) {
+    auto done = importSettings(loop_, path);
+    if (!done) {
+        session_error_ = tr("Import of %1 failed, nothing changed: %2")
+                             .arg(path, QString::fromStdString(done.error().message));
+        showMessage(session_error_, true);
+        return false;
+    }
+    session_error_.clear();
+    showMessage({}, false);
+    control_->setSettings(done->settings.control);
+    tracking_->setSettings(done->settings.tracking.detector);
+    statusBar()->showMessage(done->restarted ? tr("Settings imported; the loop restarted with "
+                                                  "the new devices")
+                                             : tr("Settings imported and applied"),
+                             5000);
+    return true;
 }
 
 void MainWindow::onCursor(std::optional<PixelVec> at_px) {

@@ -43,6 +43,9 @@ class MainWindow : public QMainWindow {
     QAction* armAction() const { return arm_action_; }
     ControlPanel* controlPanel() const { return control_; }
     TrackingPanel* trackingPanel() const { return tracking_; }
+    // Session > Export / Import without the file dialog; false (and the error strip) on error.
+    bool exportSettingsTo(const QString& path);
+    bool importSettingsFrom(const QString& path);
 
   signals:
     void closed();
@@ -66,6 +69,8 @@ class MainWindow : public QMainWindow {
     std::shared_ptr<const pipeline::LoopSnapshot> shown_;
     double select_radius_um_{10.0};
     bool estop_latched_{false};  // keeps the STOP banner up until the next Arm
+    // A failed session action stays in the error strip until the next one succeeds.
+    QString session_error_;
 
     QAction* stop_action_{nullptr};
     QAction* arm_action_{nullptr};

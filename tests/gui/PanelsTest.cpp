@@ -1,12 +1,16 @@
 // The Control and Tracking docks on a fake loop: each edit reaches the loop's settings, the
-// fields the panels do not show are kept, and the docks' Arm button arms.
+// fields the panels do not show are kept, the docks' Arm button arms, and Session export /
+// import round-trips the settings (errors name the key in the error strip).
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDockWidget>
 #include <QDoubleSpinBox>
+#include <QFile>
+#include <QLabel>
 #include <QPushButton>
 #include <QSpinBox>
 #include <QStandardPaths>
+#include <QTemporaryDir>
 #include <QtTest>
 
 #include "ControlPanel.h"
@@ -126,6 +130,52 @@ class PanelsTest : public QObject {
         window_->controlPanel()->setSettings(s);
         QCOMPARE(loop_->session.control.field_magnitude_mT, before);
         QCOMPARE(window_->controlPanel()->settings().field_magnitude_mT, 3.25);
+    }
+
+    void exportThenImportRoundTrips() {
+        QTemporaryDir dir;
+        QVERIFY(dir.isValid());
+        const QString file = dir.filePath("session.json");
+        window_->controlPanel()->findChild<QDoubleSpinBox*>("fieldMagnitude")->setValue(2.75);
+        QVERIFY(window_->exportSettingsTo(file));
+        // Change it again, then import: the exported value must come back, live (no restart
+        // since the devices are the same) and in the panel.
+        window_->controlPanel()->findChild<QDoubleSpinBox*>("fieldMagnitude")->setValue(0.5);
+        QCOMPARE(loop_->session.control.field_magnitude_mT, 0.5);
+        QVERIFY(window_->importSettingsFrom(file));
+        QCOMPARE(loop_->session.control.field_magnitude_mT, 2.75);
+        QCOMPARE(loop_->session.control.hold_release_um, 33.0);
+        QCOMPARE(window_->controlPanel()->settings().field_magnitude_mT, 2.75);
+        QCOMPARE(loop_->restart_count, 0);
+    }
+
+    void importWithNewDevicesRestarts() {
+        QTemporaryDir dir;
+        const QString file = dir.filePath("session.json");
+        QVERIFY(window_->exportSettingsTo(file));
+        loop_->session.simulation.speed_um_s += 1.0;  // the running loop differs from the file
+        QVERIFY(window_->importSettingsFrom(file));
+        QCOMPARE(loop_->restart_count, 1);
+    }
+
+    void badFileShowsTheKey() {
+        QTemporaryDir dir;
+        const QString file = dir.filePath("bad.json");
+        QFile f(file);
+        QVERIFY(f.open(QIODevice::WriteOnly));
+        f.write(R"({"control": {"no_such_knob": 1}})");
+        f.close();
+        const double before = loop_->session.control.field_magnitude_mT;
+        QVERIFY(!window_->importSettingsFrom(file));
+        QCOMPARE(loop_->session.control.field_magnitude_mT, before);
+        auto* banner = window_->findChild<QLabel*>("banner");
+        QVERIFY(banner);
+        QVERIFY2(banner->text().contains("no_such_knob"), qPrintable(banner->text()));
+        // It stays up across new frames until a session action succeeds.
+        loop_->snapshot = makeSnapshot({{110.0, 120.0}});
+        window_->refresh();
+        QVERIFY(banner->isVisibleTo(window_.get()));
+        QVERIFY(banner->text().contains("no_such_knob"));
     }
 
   private:
