@@ -21,6 +21,10 @@ add_library(microsteer_ui STATIC
   OverlayPainterQt.h
   PlotsPanel.cpp
   PlotsPanel.h
+  RecordControl.cpp
+  RecordControl.h
+  RecordingTap.cpp
+  RecordingTap.h
   SessionFile.cpp
   SessionFile.h
   SnapshotScene.cpp

@@ -18,8 +18,7 @@ std::unique_ptr<ClosedLoopPort> ClosedLoopPort::start(pipeline::Devices devices,
                                                       const pipeline::PipelineSettings& settings) {
     std::unique_ptr<ClosedLoopPort> port(new ClosedLoopPort());
     port->settings_ = settings;
-    port->loop_ = std::make_unique<pipeline::ClosedLoop>(std::move(devices), settings);
-    port->loop_->start();
+    port->startLoop(std::move(devices));
     return port;
 }
 
@@ -101,9 +100,19 @@ Result<void> ClosedLoopPort::restart(const pipeline::PipelineSettings& settings)
     if (!devices) {
         return devices.error();
     }
-    loop_ = std::make_unique<pipeline::ClosedLoop>(std::move(devices.value()), settings);
-    loop_->start();
+    startLoop(std::move(devices.value()));
     return {};
+}
+
+void ClosedLoopPort::startLoop(pipeline::Devices devices) {
+    loop_ = std::make_unique<pipeline::ClosedLoop>(std::move(devices), settings_);
+    loop_->setFrameObserver(
+        [tap = tap_](const std::shared_ptr<const pipeline::LoopSnapshot>& snapshot) {
+            if (snapshot) {
+                tap->observe(*snapshot);
+            }
+        });
+    loop_->start();
 }
 
 }  // namespace microsteer::ui

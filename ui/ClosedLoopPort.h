@@ -7,6 +7,7 @@
 #include <mutex>
 
 #include "LoopPort.h"
+#include "RecordingTap.h"
 #include "microsteer/pipeline/ClosedLoop.h"
 
 namespace microsteer::ui {
@@ -35,6 +36,7 @@ class ClosedLoopPort : public LoopPort {
     void applyControllerSettings(const control::ControllerSettings& settings) override;
     void applyDetectorSettings(const vision::DetectorSettings& settings) override;
     Result<void> restart(const pipeline::PipelineSettings& settings) override;
+    RecordingTap* recordingTap() override { return tap_.get(); }
 
     // For tests and the recorder: the loop itself (nullptr after a failed restart).
     pipeline::ClosedLoop* loop() { return loop_.get(); }
@@ -42,11 +44,15 @@ class ClosedLoopPort : public LoopPort {
   private:
     ClosedLoopPort() = default;
     void post(pipeline::LoopCommand command);
+    // Every loop this port starts gets the tap as its frame observer (before start()).
+    void startLoop(pipeline::Devices devices);
 
     std::unique_ptr<pipeline::ClosedLoop> loop_;
     pipeline::PipelineSettings settings_;
     // The last snapshot of a loop that was stopped, so the view keeps its last frame.
     std::shared_ptr<const pipeline::LoopSnapshot> last_snapshot_;
+    // Shared with the loop's observer, which may outlive a restart by a frame.
+    std::shared_ptr<RecordingTap> tap_{std::make_shared<RecordingTap>()};
 };
 
 }  // namespace microsteer::ui

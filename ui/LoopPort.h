@@ -13,6 +13,8 @@
 
 namespace microsteer::ui {
 
+class RecordingTap;
+
 class LoopPort {
   public:
     virtual ~LoopPort() = default;
@@ -40,6 +42,8 @@ class LoopPort {
     // New devices (another source or coil backend): stops the running loop (coils to zero),
     // opens the new devices and starts again. On error the loop stays stopped.
     virtual Result<void> restart(const pipeline::PipelineSettings& settings) = 0;
+    // Where the record button plugs its recorder in; nullptr = this loop cannot record.
+    virtual RecordingTap* recordingTap() { return nullptr; }
 };
 
 }  // namespace microsteer::ui

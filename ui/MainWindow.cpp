@@ -21,6 +21,7 @@
 #include "ControlPanel.h"
 #include "CurrentBars.h"
 #include "PlotsPanel.h"
+#include "RecordControl.h"
 #include "SessionFile.h"
 #include "TrackingPanel.h"
 #include "VideoView.h"
@@ -138,6 +139,7 @@ MainWindow::MainWindow(LoopPort& loop, SceneBuilder build_scene, QWidget* parent
 }
 
 MainWindow::~MainWindow() {
+    record_->stop();
     // Whatever way the window goes, the coils end at zero and the loop's threads are joined.
     loop_.stop();
 }
@@ -246,6 +248,20 @@ void MainWindow::buildActions() {
     bar->addAction(disarm_action_);
     bar->addAction(clear_goal);
     bar->addAction(fit);
+    bar->addSeparator();
+    record_ = new RecordControl(loop_, this);
+    addAction(record_->action());
+    loop_menu->insertAction(stop_action_, record_->action());
+    bar->addAction(record_->action());
+    bar->addWidget(record_->label());
+    connect(record_, &RecordControl::failed, this, [this](const QString& message) {
+        session_error_ = message;
+        showMessage(session_error_, true);
+    });
+    connect(record_, &RecordControl::stopped, this, [this](const QString& stem) {
+        session_error_.clear();
+        statusBar()->showMessage(tr("Recording saved: %1.*").arg(stem), 8000);
+    });
     auto* spacer = new QWidget(bar);
     spacer->setSizePolicy(QSizePolicy::Expanding, QSizePolicy::Preferred);
     bar->addWidget(spacer);
@@ -483,6 +499,7 @@ void MainWindow::closeEvent(QCloseEvent* event) {
     QSettings settings;
     settings.setValue("window/geometry", saveGeometry());
     settings.setValue("window/state", saveState());
+    record_->stop();
     loop_.stop();
     emit closed();
     event->accept();

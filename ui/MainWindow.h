@@ -24,6 +24,7 @@ class CurrentBars;
 class PlotsPanel;
 class ControlPanel;
 class TrackingPanel;
+class RecordControl;
 
 // Fills the overlay scene for a snapshot (pipeline::buildOverlayScene in the app).
 using SceneBuilder = std::function<void(const pipeline::LoopSnapshot&, OverlayScene&)>;
@@ -43,6 +44,7 @@ class MainWindow : public QMainWindow {
     QAction* armAction() const { return arm_action_; }
     ControlPanel* controlPanel() const { return control_; }
     TrackingPanel* trackingPanel() const { return tracking_; }
+    RecordControl* recordControl() const { return record_; }
     // Session > Export / Import without the file dialog; false (and the error strip) on error.
     bool exportSettingsTo(const QString& path);
     bool importSettingsFrom(const QString& path);
@@ -69,7 +71,8 @@ class MainWindow : public QMainWindow {
     std::shared_ptr<const pipeline::LoopSnapshot> shown_;
     double select_radius_um_{10.0};
     bool estop_latched_{false};  // keeps the STOP banner up until the next Arm
-    // A failed session action stays in the error strip until the next one succeeds.
+    // A failed session action (import, export, recording) stays in the error strip until the next
+    // one succeeds.
     QString session_error_;
 
     QAction* stop_action_{nullptr};
@@ -88,6 +91,7 @@ class MainWindow : public QMainWindow {
     PlotsPanel* plots_{nullptr};
     ControlPanel* control_{nullptr};
     TrackingPanel* tracking_{nullptr};
+    RecordControl* record_{nullptr};
 };
 
 }  // namespace microsteer::ui

@@ -1,0 +1,131 @@
+#include "RecordControl.h"
+
+#include <QAction>
+#include <QDir>
+#include <QLabel>
+#include <QLocale>
+#include <QStandardPaths>
+#include <QTimer>
+
+#include "RecordingTap.h"
+#include "microsteer/pipeline/SnapshotRecorder.h"
+
+namespace microsteer::ui {
+namespace {
+
+// Often enough for a seconds counter, rarely enough that status() costs nothing.
+constexpr int kStatusPeriod_ms = 250;
+
+}  // namespace
+
+RecordControl::RecordControl(LoopPort& loop, QWidget* parent)
+    : QObject(parent)
+    , loop_(loop)
+    , folder_(QDir(QStandardPaths::writableLocation(QStandardPaths::MoviesLocation))
+                  .filePath(QStringLiteral("microsteer"))) {
+    action_ = new QAction(tr("● &Record"), parent);
+    action_->setObjectName("recordAction");
+    action_->setCheckable(true);
+    action_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_R));
+    action_->setToolTip(tr("Record the annotated video and the telemetry CSV (Ctrl+R)"));
+    action_->setEnabled(loop_.recordingTap() != nullptr);
+    connect(action_, &QAction::triggered, this, [this](bool on) {
+        if (on) {
+            start();
+        } else {
+            stop();
+        }
+    });
+    label_ = new QLabel(parent);
+    label_->setObjectName("recordLabel");
+    label_->setToolTip(tr("Elapsed time and size on disk of the current recording"));
+    timer_ = new QTimer(this);
+    connect(timer_, &QTimer::timeout, this, &RecordControl::poll);
+}
+
+RecordControl::~RecordControl() {
+    stop();
+}
+
+bool RecordControl::start() {
+    RecordingTap* tap = loop_.recordingTap();
+    if (recorder_ || tap == nullptr) {
+        action_->setChecked(isRecording());
+        return isRecording();
+    }
+    const pipeline::PipelineSettings settings = loop_.settings();
+    record::RecordingSettings recording;
+    recording.folder = folder_.toStdString();
+    if (auto snapshot = loop_.latestSnapshot()) {
+        recording.source_description = snapshot->source_description;
+    }
+    auto started = pipeline::SnapshotRecorder::start(recording, settings);
+    if (!started) {
+        finish(QString::fromStdString(started.error().message));
+        return false;
+    }
+    recorder_ = std::move(started.value());
+    tap->setRecorder(recorder_);
+    action_->setChecked(true);
+    label_->setText(tr("REC 0:00"));
+    label_->setStyleSheet("color:#ff6b6b;font-weight:bold");
+    timer_->start(kStatusPeriod_ms);
+    return true;
+}
+
+void RecordControl::stop() {
+    if (recorder_) {
+        finish({});
+    }
+}
+
+void RecordControl::poll() {
+    if (!recorder_) {
+        return;
+    }
+    const record::RecorderStatus status = recorder_->status();
+    if (status.last_error) {
+        finish(QString::fromStdString(status.last_error->message));
+        return;
+    }
+    const int seconds = static_cast<int>(status.elapsed.count());
+    label_->setText(
+        tr("REC %1:%2 · %3")
+            .arg(seconds / 60)
+            .arg(seconds % 60, 2, 10, QLatin1Char('0'))
+            .arg(QLocale().formattedDataSize(static_cast<qint64>(status.bytes_on_disk))));
+}
+
+void RecordControl::finish(const QString& error) {
+    timer_->stop();
+    QString message = error;
+    QString files;
+    std::uintmax_t final_bytes = 0;
+    if (recorder_) {
+        if (RecordingTap* tap = loop_.recordingTap()) {
+            tap->setRecorder(nullptr);
+        }
+        if (auto done = recorder_->stop(); !done && message.isEmpty()) {
+            message = QString::fromStdString(done.error().message);
+        }
+        const record::RecorderStatus status = recorder_->status();
+        if (message.isEmpty() && status.last_error) {
+            message = QString::fromStdString(status.last_error->message);
+        }
+        final_bytes = status.bytes_on_disk;
+        files = QString::fromStdString(recorder_->stem().string());
+        recorder_.reset();
+    }
+    action_->setChecked(false);
+    label_->setStyleSheet({});
+    if (!message.isEmpty()) {
+        label_->setText(tr("not recording"));
+        emit failed(tr("Recording stopped: %1").arg(message));
+    } else {
+        label_->setText(
+            tr("saved · %1").arg(QLocale().formattedDataSize(static_cast<qint64>(final_bytes))));
+        emit stopped(files);
+    }
+}
+
+}  // namespace microsteer::ui
