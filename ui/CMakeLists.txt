@@ -29,6 +29,8 @@ add_library(microsteer_ui STATIC
   SessionFile.h
   SnapshotScene.cpp
   SnapshotScene.h
+  TerminationSignals.cpp
+  TerminationSignals.h
   Theme.cpp
   Theme.h
   TrackingPanel.cpp

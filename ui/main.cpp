@@ -12,12 +12,15 @@
 #include "ClosedLoopPort.h"
 #include "MainWindow.h"
 #include "SnapshotScene.h"
+#include "TerminationSignals.h"
 #include "Theme.h"
 #include "microsteer/pipeline/SettingsJson.h"
 
 using namespace microsteer;
 
 int main(int argc, char** argv) {
+    // Before any thread exists, so that only the watcher below ever receives them.
+    ui::blockTerminationSignals();
     ui::AppOptions options;
     try {
         options = ui::parseAppOptions(std::vector<std::string>(argv + 1, argv + argc));
@@ -51,6 +54,9 @@ int main(int argc, char** argv) {
     QApplication::setOrganizationName("microsteer");
     QApplication::setApplicationName("microsteer");
     ui::applyInstrumentTheme(app);
+    // Quitting the event loop runs the normal shutdown below (coils to zero, threads joined).
+    ui::TerminationSignalWatcher termination_watcher(
+        [&app](int) { QMetaObject::invokeMethod(&app, "quit", Qt::QueuedConnection); });
 
     Result<std::unique_ptr<ui::ClosedLoopPort>> port = ui::ClosedLoopPort::start(settings);
     if (!port) {

@@ -29,3 +29,16 @@ w, h = struct.unpack(">II", data[16:24])
 assert w >= 800 and h >= 600, f"screenshot too small: {w}x{h}"
 print(f"smoke: screenshot {w}x{h} ok")
 PY
+# SIGTERM and SIGINT end the app through its normal shutdown: exit status 0, not killed (143/130).
+for sig in TERM INT; do
+  set +e
+  timeout 30 xvfb-run -a -s "-screen 0 1600x1000x24" sh -c \
+    '"$1" & pid=$!; sleep 2; kill -'"$sig"' $pid; wait $pid' sh "$app"
+  status=$?
+  set -e
+  if [[ $status -ne 0 ]]; then
+    echo "smoke: SIG$sig should end the app cleanly (exit 0), got $status" >&2
+    exit 1
+  fi
+  echo "smoke: SIG$sig clean exit ok"
+done
