@@ -18,6 +18,8 @@
 #include "microsteer/pipeline/Devices.h"
 #include "microsteer/pipeline/LockstepRunner.h"
 #include "microsteer/pipeline/SnapshotRecorder.h"
+#include "microsteer/record/OverlayPainterCv.h"
+#include "microsteer/record/Snapshot.h"
 
 namespace microsteer::cli {
 
@@ -33,7 +35,20 @@ struct RunPlan {
     bool realtime{false};
     std::string write_frames;
     std::optional<record::RecordingSettings> recording;
+    std::string snapshot_png;
 };
+
+// The last processed frame with its overlays, at the camera's resolution, as PNG.
+Result<void> saveAnnotatedSnapshot(const pipeline::LoopSnapshot& snapshot,
+                                   const std::string& path) {
+    if (!snapshot.frame)
+        return makeError(ErrorCategory::Fatal, "--snapshot: no frame was processed");
+    OverlayScene scene;
+    pipeline::buildOverlayScene(snapshot, pipeline::OverlayStyle{}, scene);
+    cv::Mat annotated;
+    record::OverlayPainterCv{}.render(snapshot.frame->image, scene, annotated);
+    return record::saveSnapshotPng(annotated, path);
+}
 
 // Starts the recorder the plan asks for (or none). Errors name the folder.
 Result<std::unique_ptr<pipeline::SnapshotRecorder>> startRecorder(
@@ -207,6 +222,15 @@ int runLockstep(pipeline::Devices devices, const pipeline::PipelineSettings& set
     totals.latency_median_ms = runner.core().latencies().quantile(0.5);
     totals.latency_p99_ms = runner.core().latencies().quantile(0.99);
     printSummary(out, totals, runner.telemetry(), end_reason);
+    if (!plan.snapshot_png.empty()) {
+        runner.fillSnapshot(snapshot);
+        if (Result<void> saved = saveAnnotatedSnapshot(snapshot, plan.snapshot_png); !saved) {
+            err << "microsteer-cli run: " << saved.error().message << "\n";
+            status = 1;
+        } else {
+            out << "snapshot: " << plan.snapshot_png << "\n";
+        }
+    }
     if (recorder.value()) {
         const Result<void> stopped = recorder.value()->stop();
         printRecording(out, *recorder.value(), stopped);
@@ -274,6 +298,14 @@ int runThreaded(pipeline::Devices devices, const pipeline::PipelineSettings& set
     }
     printSummary(out, totals, last ? last->telemetry : TelemetrySample{}, end_reason);
     bool recording_failed = false;
+    if (!plan.snapshot_png.empty() && last) {
+        if (Result<void> saved = saveAnnotatedSnapshot(*last, plan.snapshot_png); !saved) {
+            err << "microsteer-cli run: " << saved.error().message << "\n";
+            recording_failed = true;
+        } else {
+            out << "snapshot: " << plan.snapshot_png << "\n";
+        }
+    }
     if (recorder.value()) {
         const Result<void> stopped = recorder.value()->stop();
         printRecording(out, *recorder.value(), stopped);
@@ -309,7 +341,8 @@ int runCommand(const CommandArgs& args, std::ostream& out, std::ostream& err) {
         .flag("raw", "with --record: also the raw video")
         .option("format", "NAME",
                 "video format for --record: mjpeg (AVI) | ffv1 (MKV) | h264 (MP4)", "mjpeg")
-        .option("log", "FOLDER", "record telemetry CSV, tracks CSV and the sidecar (no video)");
+        .option("log", "FOLDER", "record telemetry CSV, tracks CSV and the sidecar (no video)")
+        .option("snapshot", "FILE.png", "save the last frame with its overlays as PNG at the end");
     if (!p.parse(args, out))
         return 0;
 
@@ -352,6 +385,8 @@ int runCommand(const CommandArgs& args, std::ostream& out, std::ostream& err) {
     plan.realtime = p.given("realtime");
     if (p.given("write-frames"))
         plan.write_frames = p.get("write-frames");
+    if (p.given("snapshot"))
+        plan.snapshot_png = p.get("snapshot");
     if (p.given("record") && p.given("log"))
         throw UsageError("run: give --record or --log, not both (--record includes the log)");
     if (p.given("raw") && !p.given("record"))

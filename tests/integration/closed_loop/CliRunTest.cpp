@@ -103,6 +103,29 @@ TEST(CliRun, ARawRecordingReplaysAsASource) {
     std::filesystem::remove_all(folder);
 }
 
+TEST(CliRun, SavesAnAnnotatedSnapshotAtNativeResolution) {
+    const auto png = std::filesystem::temp_directory_path() / "microsteer_cli_snapshot.png";
+    std::filesystem::remove(png);
+    const Outcome o = runCli(
+        "run --frames 30 --select 639.5,511.5 --target 260.7,176.4 --arm "
+        "--snapshot " +
+        png.string());
+    ASSERT_EQ(o.status, 0) << o.output;
+    std::ifstream in(png, std::ios::binary);
+    std::array<unsigned char, 24> header{};
+    in.read(reinterpret_cast<char*>(header.data()), header.size());
+    ASSERT_TRUE(in) << "no PNG written";
+    EXPECT_EQ(header[1], 'P');
+    EXPECT_EQ(header[2], 'N');
+    // IHDR width and height, big-endian: the camera's 1280x1024, not a screen grab.
+    const auto be32 = [&](int at) {
+        return (header[at] << 24) | (header[at + 1] << 16) | (header[at + 2] << 8) | header[at + 3];
+    };
+    EXPECT_EQ(be32(16), 1280);
+    EXPECT_EQ(be32(20), 1024);
+    std::filesystem::remove(png);
+}
+
 TEST(CliRun, AnUnwritableRecordingFolderIsAnError) {
     const Outcome o = runCli("run --frames 5 --record /proc/microsteer-cannot-write-here");
     EXPECT_EQ(o.status, 1) << o.output;
