@@ -15,3 +15,8 @@ microsteer_add_gtest(microsteer_control_alloc_tests
   SOURCES NoAllocationTest.cpp
   LIBS microsteer_control
   LABELS unit)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # The replaced operator new/delete pair is malloc/free on purpose; GCC (sanitizer builds)
+  # inlines it and reports a mismatch that does not exist.
+  target_compile_options(microsteer_control_alloc_tests PRIVATE -Wno-mismatched-new-delete)
+endif()
