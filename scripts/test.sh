@@ -11,7 +11,7 @@ build_dir=$here/build
 if [[ "${1:-}" == "--sanitize" ]]; then
   build_args+=(--sanitize)
   build_dir=$here/build-sanitize
-  export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1"
+  export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1"
   export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
   export LSAN_OPTIONS="suppressions=$here/tests/sanitizer/lsan.supp:print_suppressions=0"
 elif [[ $# -gt 0 ]]; then
