@@ -254,13 +254,17 @@ int runThreaded(pipeline::Devices devices, const pipeline::PipelineSettings& set
     std::optional<RawFrameWriter> writer;
     if (!plan.write_frames.empty())
         writer.emplace(plan.write_frames);
-    // Frames reach the writer from the loop thread; the writer is only touched there.
+    // Snapshots reach the writer and the recorder on the loop thread; both are only touched
+    // there until loop.stop() has joined it.
     std::string write_error;
+    pipeline::SnapshotRecorder* snapshot_recorder = recorder.value().get();
     loop.setFrameObserver([&](const std::shared_ptr<const pipeline::LoopSnapshot>& s) {
         if (writer && s->frame && write_error.empty()) {
             if (Result<void> w = writer->write(*s->frame, fps); !w)
                 write_error = w.error().message;
         }
+        if (snapshot_recorder)
+            snapshot_recorder->record(*s);
     });
     postPlan(plan, image_to_lab, loop);
     const SteadyTime start = SteadyClock::now();

@@ -86,6 +86,28 @@ TEST(CliRun, RecordsAnnotatedVideoTelemetryTracksAndSidecar) {
     std::filesystem::remove_all(folder);
 }
 
+TEST(CliRun, TheRealTimeLoopLogsEveryFrameItProcessed) {
+    // --realtime runs the threaded loop (capture thread + loop thread) instead of lockstep; its
+    // frame observer must feed the recorder just as the lockstep runner does.
+    const auto folder = std::filesystem::temp_directory_path() / "microsteer_cli_realtime_log";
+    std::filesystem::remove_all(folder);
+    const Outcome o = runCli("run --realtime --frames 30 --seed 5 --log " + folder.string());
+    ASSERT_EQ(o.status, 0) << o.output;
+    int telemetry_rows = -1;
+    for (const auto& entry : std::filesystem::directory_iterator(folder)) {
+        if (!entry.path().filename().string().ends_with("-telemetry.csv"))
+            continue;
+        std::ifstream in(entry.path());
+        std::string line;
+        while (std::getline(in, line))
+            ++telemetry_rows;  // minus the header
+    }
+    // The loop may process a frame or two more than asked before the main thread stops it.
+    EXPECT_GE(telemetry_rows, 30) << o.output;
+    EXPECT_LE(telemetry_rows, 33) << o.output;
+    std::filesystem::remove_all(folder);
+}
+
 TEST(CliRun, ARawRecordingReplaysAsASource) {
     const auto folder = std::filesystem::temp_directory_path() / "microsteer_cli_replay";
     std::filesystem::remove_all(folder);
