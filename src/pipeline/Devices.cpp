@@ -38,6 +38,7 @@ Result<std::unique_ptr<FrameSource>> openSource(const PipelineSettings& settings
     CameraSourceOptions options;
     if (settings.source.fps > 0.0)
         options.image_sequence_fps = settings.source.fps;
+    options.genicam = settings.source.genicam;
     return openCameraSource(spec, options);
 }
 

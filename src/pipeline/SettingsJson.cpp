@@ -95,6 +95,8 @@ class Writer {
             return value.count();
         } else if constexpr (std::is_same_v<T, CoilCurrents_A>) {
             return json(std::vector<double>(value.begin(), value.end()));
+        } else if constexpr (std::is_same_v<T, GenicamRoi>) {
+            return json::array({value.x_px, value.y_px, value.width_px, value.height_px});
         } else {
             return value;
         }
@@ -178,6 +180,15 @@ class Reader {
                     throw BadKey(where + ": expected numbers, got " + j.dump());
                 value[i] = j[i].get<double>();
             }
+        } else if constexpr (std::is_same_v<T, GenicamRoi>) {
+            if (!j.is_array() || j.size() != 4)
+                throw BadKey(where + ": expected [x_px, y_px, width_px, height_px], got " +
+                             j.dump());
+            for (const auto& v : j) {
+                if (!v.is_number_integer())
+                    throw BadKey(where + ": expected whole numbers of pixels, got " + j.dump());
+            }
+            value = GenicamRoi{j[0].get<int>(), j[1].get<int>(), j[2].get<int>(), j[3].get<int>()};
         } else {
             static_assert(sizeof(T) == 0, "no JSON reader for this type");
         }
@@ -204,6 +215,13 @@ void sourceFields(V& v, S& s) {
     v("spec", s.spec);
     v("um_per_px", s.um_per_px);
     v("fps", s.fps);
+    // null: leave the camera's own value.
+    v("genicam_exposure_us", s.genicam.exposure_us);
+    v("genicam_gain_dB", s.genicam.gain_dB);
+    v("genicam_frame_rate_fps", s.genicam.frame_rate_fps);
+    v("genicam_roi_px", s.genicam.roi);
+    v("genicam_binning", s.genicam.binning);
+    v("genicam_pixel_format", s.genicam.pixel_format);
 }
 
 template <class V, class S>

@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "microsteer/camera/GenicamSettings.h"
 #include "microsteer/coils/CurrentLimits.h"
 #include "microsteer/control/ControllerSettings.h"
 #include "microsteer/sim/SimulationSettings.h"
@@ -18,6 +19,8 @@ struct SourceSettings {
     double um_per_px{0.345};
     // Frames per second for image sequences (timestamps), 0 = the source's own.
     double fps{0.0};
+    // Exposure, gain, frame rate and ROI for a genicam: source (unset = the camera's own).
+    GenicamSettings genicam{};
 };
 
 struct CoilSettings {

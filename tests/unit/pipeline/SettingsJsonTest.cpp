@@ -66,6 +66,27 @@ TEST(SettingsJson, ErrorsNameTheOffendingKey) {
               std::string::npos);
 }
 
+TEST(SettingsJson, GenicamRequestsRoundTripAndUnsetStaysUnset) {
+    PipelineSettings s;
+    s.source.spec = "genicam:fake";
+    s.source.genicam.exposure_us = 2500.0;
+    s.source.genicam.roi = GenicamRoi{16, 8, 320, 240};
+    const Result<PipelineSettings> back = settingsFromJson(toJson(s));
+    ASSERT_TRUE(back.ok()) << back.error().message;
+    ASSERT_TRUE(back->source.genicam.exposure_us);
+    EXPECT_EQ(*back->source.genicam.exposure_us, 2500.0);
+    ASSERT_TRUE(back->source.genicam.roi);
+    EXPECT_EQ(*back->source.genicam.roi, (GenicamRoi{16, 8, 320, 240}));
+    // Unset means "the camera's own value": it must not come back as 0 dB.
+    EXPECT_FALSE(back->source.genicam.gain_dB);
+    EXPECT_FALSE(back->source.genicam.frame_rate_fps);
+
+    const Result<PipelineSettings> bad =
+        settingsFromJson(R"({"source": {"genicam_roi_px": [0, 0, 64]}})");
+    ASSERT_FALSE(bad.ok());
+    EXPECT_NE(bad.error().message.find("source.genicam_roi_px"), std::string::npos);
+}
+
 TEST(SettingsJson, AMissingFileIsNamed) {
     const Result<PipelineSettings> s = settingsFromJsonFile("/nonexistent/settings.json");
     ASSERT_FALSE(s.ok());
