@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <numeric>
 #include <string>
 
@@ -41,21 +43,27 @@ int selectFromHistogram(const std::array<int, 256>& h, int k) {
     return 255;
 }
 
-// Integer sums of a box of 2·rad+1 along a row with replicated borders, through a prefix sum
-// of the row extended by rad on each side (vectorisable, no per-pixel clamping).
-void boxRow(const int* in, int w, int rad, std::vector<int>& ext, int* out) {
-    const int n = w + 2 * rad + 1;
-    ext.resize(static_cast<std::size_t>(n) + 1);
-    int* p = ext.data();
-    p[0] = 0;
-    int acc = 0;
-    for (int i = 0; i < n - 1; ++i) {
-        acc += in[std::clamp(i - rad, 0, w - 1)];
-        p[i + 1] = acc;
+// Integer sums of a box of 2·rad+1 along a row with replicated borders: a running sum, with
+// the clamping only in the two end segments.
+void boxRow(const int* in, int w, int rad, int* out) {
+    int s = 0;
+    for (int i = -rad; i <= rad; ++i)
+        s += in[std::clamp(i, 0, w - 1)];
+    out[0] = s;
+    const int lead_end = std::min(w, rad + 1);
+    for (int x = 1; x < lead_end; ++x) {
+        s += in[std::min(x + rad, w - 1)] - in[0];
+        out[x] = s;
     }
-    const int k = 2 * rad + 1;
-    for (int x = 0; x < w; ++x)
-        out[x] = p[x + k] - p[x];
+    const int mid_end = std::max(lead_end, w - rad);
+    for (int x = lead_end; x < mid_end; ++x) {
+        s += in[x + rad] - in[x - rad - 1];
+        out[x] = s;
+    }
+    for (int x = mid_end; x < w; ++x) {
+        s += in[w - 1] - in[std::max(x - rad - 1, 0)];
+        out[x] = s;
+    }
 }
 
 }  // namespace
@@ -378,7 +386,7 @@ void BlobDetector::smoothedSignalT() {
             for (int x = 0; x < sw; ++x)
                 col_sums_[static_cast<std::size_t>(x)] += add[x] - sub[x];
         }
-        boxRow(col_sums_.data(), sw, rad, ext_, col_sums2_.data());
+        boxRow(col_sums_.data(), sw, rad, col_sums2_.data());
 
         const double y = sy * fac + 0.5 * (fac - 1);
         const double v = std::clamp((y + 0.5) * bg_rows_ / h - 0.5, 0.0, bg_rows_ - 1.0);
@@ -434,8 +442,8 @@ void BlobDetector::bandPassT() {
         for (int x = 0; x < w; ++x)
             cb[x] += r[x];
     }
-    ext2_.resize(static_cast<std::size_t>(w) + 4);
-    int* eg = ext2_.data();
+    ext_.resize(static_cast<std::size_t>(w) + 4);
+    int* eg = ext_.data();
     for (int y = 0; y < h; ++y) {
         if (y > 0) {
             const T* add = row(y + rad);
@@ -453,7 +461,7 @@ void BlobDetector::bandPassT() {
                     4 * (static_cast<int>(r1[x]) + static_cast<int>(r3[x])) +
                     6 * static_cast<int>(r2[x]);
         }
-        boxRow(cb, w, rad, ext_, box_row);
+        boxRow(cb, w, rad, box_row);
         eg[0] = cg[0];
         eg[1] = cg[0];
         std::copy(cg, cg + w, eg + 2);
@@ -495,78 +503,113 @@ void BlobDetector::findCandidates() {
     const int w = map_cols_;
     const int h = map_rows_;
     const float* m = map_.data();
+    row_flags_.resize(static_cast<std::size_t>(w) + 8);
+    unsigned char* flags = row_flags_.data();
     for (int y = 0; y < h; ++y) {
         const float* s = m + static_cast<std::size_t>(y) * w;
-        for (int x = 0; x < w; ++x) {
-            const float v = s[x];
-            if (v < score_min)
+        // Above the floor and not below either horizontal neighbour, branch-free (it
+        // vectorises); the few flagged pixels are then checked one by one.
+        flags[0] = s[0] >= score_min && (w < 2 || s[0] >= s[1]);
+        for (int x = 1; x < w - 1; ++x)
+            flags[x] = (s[x] >= score_min) & (s[x] >= s[x - 1]) & (s[x] >= s[x + 1]);
+        if (w > 1)
+            flags[w - 1] = (s[w - 1] >= score_min) & (s[w - 1] >= s[w - 2]);
+        std::fill(flags + w, flags + w + 8, 0);
+        for (int x0 = 0; x0 < w; x0 += 8) {
+            std::uint64_t word;
+            std::memcpy(&word, flags + x0, sizeof word);
+            if (word == 0)
                 continue;
-            const auto largerIn = [&](int rr) {
-                const int y_lo = std::max(0, y - rr);
-                const int y_hi = std::min(h - 1, y + rr);
-                const int x_lo = std::max(0, x - rr);
-                const int x_hi = std::min(w - 1, x + rr);
-                for (int yy = y_lo; yy <= y_hi; ++yy) {
+            for (int x = x0; x < std::min(w, x0 + 8); ++x) {
+                if (!flags[x])
+                    continue;
+                const float v = s[x];
+                if ((y > 0 && s[x - w] > v) || (y + 1 < h && s[x + w] > v))
+                    continue;
+                const int y_lo = std::max(0, y - r);
+                const int y_hi = std::min(h - 1, y + r);
+                const int x_lo = std::max(0, x - r);
+                const int x_hi = std::min(w - 1, x + r);
+                bool larger = false;
+                for (int yy = y_lo; yy <= y_hi && !larger; ++yy) {
                     const float* q = m + static_cast<std::size_t>(yy) * w;
-                    for (int xx = x_lo; xx <= x_hi; ++xx) {
-                        if (q[xx] > v)
-                            return true;
-                    }
+                    for (int xx = x_lo; xx <= x_hi; ++xx)
+                        larger |= q[xx] > v;
                 }
-                return false;
-            };
-            // The 3×3 neighbourhood rejects almost every pixel of a slope at once.
-            if (largerIn(1) || largerIn(r))
-                continue;
-            candidates_.push_back({x * fac + fac / 2, y * fac + fac / 2, v});
+                if (larger)
+                    continue;
+                candidates_.push_back({x * fac + fac / 2, y * fac + fac / 2, v});
+            }
         }
     }
 }
 
 bool BlobDetector::regionArea(const float* window, int stride, int ww, int wh, int cx0, int cy0,
                               float thr, double& area) {
-    // Connected region above threshold, grown from the strongest pixel near the candidate.
-    const int seed_r = std::max(1, static_cast<int>(std::lround(0.5 * diameter_px_)));
-    int seed = -1;
-    float seed_v = thr;
-    for (int y = std::max(0, cy0 - seed_r); y <= std::min(wh - 1, cy0 + seed_r); ++y) {
-        const float* row = window + static_cast<std::ptrdiff_t>(y) * stride;
-        for (int x = std::max(0, cx0 - seed_r); x <= std::min(ww - 1, cx0 + seed_r); ++x) {
-            if (row[x] >= seed_v) {
-                seed_v = row[x];
-                seed = y * ww + x;
+    // Connected region above threshold, grown from the candidate itself when it is above the
+    // threshold (it is the maximum of its neighbourhood), else from the strongest pixel near it.
+    int sx = -1;
+    int sy = -1;
+    if (window[static_cast<std::ptrdiff_t>(cy0) * stride + cx0] >= thr) {
+        sx = cx0;
+        sy = cy0;
+    } else {
+        const int seed_r = std::max(1, static_cast<int>(std::lround(0.5 * diameter_px_)));
+        float seed_v = thr;
+        for (int y = std::max(0, cy0 - seed_r); y <= std::min(wh - 1, cy0 + seed_r); ++y) {
+            const float* row = window + static_cast<std::ptrdiff_t>(y) * stride;
+            for (int x = std::max(0, cx0 - seed_r); x <= std::min(ww - 1, cx0 + seed_r); ++x) {
+                if (row[x] >= seed_v) {
+                    seed_v = row[x];
+                    sx = x;
+                    sy = y;
+                }
+            }
+        }
+        if (sx < 0)
+            return false;
+    }
+    // Visited flags padded by one pixel marked visited, so the fill needs no bounds checks;
+    // the stack holds (padded index, window index) pairs, so it needs no divisions either.
+    const int pw = ww + 2;
+    const int ph = wh + 2;
+    const std::size_t n = static_cast<std::size_t>(pw) * static_cast<std::size_t>(ph);
+    visited_.assign(n, 0);
+    unsigned char* seen = visited_.data();
+    std::fill(seen, seen + pw, 1);
+    std::fill(seen + (ph - 1) * pw, seen + n, 1);
+    for (int y = 1; y < ph - 1; ++y) {
+        seen[y * pw] = 1;
+        seen[y * pw + pw - 1] = 1;
+    }
+    stack_.reserve(2 * n);
+    stack_.clear();
+    const int seed_p = (sy + 1) * pw + sx + 1;
+    seen[seed_p] = 1;
+    stack_.push_back(seed_p);
+    stack_.push_back(sy * stride + sx);
+    int count = 0;
+    const int pad_offsets[4] = {-1, 1, -pw, pw};
+    const int win_offsets[4] = {-1, 1, -stride, stride};
+    while (!stack_.empty()) {
+        const int w_i = stack_.back();
+        stack_.pop_back();
+        const int p = stack_.back();
+        stack_.pop_back();
+        ++count;
+        for (int k = 0; k < 4; ++k) {
+            const int q = p + pad_offsets[k];
+            if (seen[q])
+                continue;
+            seen[q] = 1;
+            const int wq = w_i + win_offsets[k];
+            if (window[wq] >= thr) {
+                stack_.push_back(q);
+                stack_.push_back(wq);
             }
         }
     }
-    if (seed < 0)
-        return false;
-    const std::size_t n = static_cast<std::size_t>(ww) * static_cast<std::size_t>(wh);
-    visited_.assign(n, 0);
-    stack_.reserve(n);
-    stack_.clear();
-    stack_.push_back(seed);
-    visited_[static_cast<std::size_t>(seed)] = 1;
-    area = 0.0;
-    while (!stack_.empty()) {
-        const int p = stack_.back();
-        stack_.pop_back();
-        const int px = p % ww;
-        const int py = p / ww;
-        area += 1.0;
-        const int nb[4] = {p - 1, p + 1, p - ww, p + ww};
-        const int nx[4] = {px - 1, px + 1, px, px};
-        const int ny[4] = {py, py, py - 1, py + 1};
-        const bool ok[4] = {px > 0, px<ww - 1, py> 0, py < wh - 1};
-        for (int i = 0; i < 4; ++i) {
-            if (!ok[i])
-                continue;
-            const auto q = static_cast<std::size_t>(nb[i]);
-            if (visited_[q] || window[static_cast<std::ptrdiff_t>(ny[i]) * stride + nx[i]] < thr)
-                continue;
-            visited_[q] = 1;
-            stack_.push_back(nb[i]);
-        }
-    }
+    area = count;
     return true;
 }
 
@@ -644,7 +687,8 @@ bool BlobDetector::measureBandPass(const Candidate& c, Detection& d) {
     const double oy = my / m;
     const double ex = ix + ox;
     const double ey = iy + oy;
-    if (std::hypot(ex - c.x_px, ey - c.y_px) > 0.75 * diameter_px_)
+    const double max_shift = 0.75 * diameter_px_;
+    if ((ex - c.x_px) * (ex - c.x_px) + (ey - c.y_px) * (ey - c.y_px) > max_shift * max_shift)
         return false;
     if (m < settings_.min_mass)
         return false;

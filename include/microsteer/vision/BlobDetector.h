@@ -99,13 +99,13 @@ class BlobDetector {
     std::vector<int> col_sums_;
     std::vector<int> col_sums2_;
     std::vector<float> bg_row_;
-    std::vector<int> ext_;
-    std::vector<int> ext2_;
+    std::vector<int> ext_;  // a row padded for the 5-tap Gaussian
     std::vector<int> bg_x0_;
     std::vector<float> bg_ax_;
     std::vector<float> samples_;
     std::vector<float> tile_noise_;
     std::vector<Candidate> candidates_;
+    std::vector<unsigned char> row_flags_;
     std::vector<int> stack_;
     std::vector<unsigned char> visited_;
     std::vector<float> window_;
