@@ -43,24 +43,51 @@ int selectFromHistogram(const std::array<int, 256>& h, int k) {
     return 255;
 }
 
-// Integer sums of a box of 2·rad+1 along a row with replicated borders: a running sum, with
-// the clamping only in the two end segments.
+// Integer sums of a box of 2·rad+1 along a row with replicated borders: a running sum. The
+// interior is split into four segments whose running sums are independent, so the additions
+// of the four chains overlap instead of waiting on each other.
 void boxRow(const int* in, int w, int rad, int* out) {
-    int s = 0;
-    for (int i = -rad; i <= rad; ++i)
-        s += in[std::clamp(i, 0, w - 1)];
+    const auto direct = [&](int x) {
+        int s = 0;
+        for (int i = x - rad; i <= x + rad; ++i)
+            s += in[std::clamp(i, 0, w - 1)];
+        return s;
+    };
+    const int lo = std::min(w, rad + 1);
+    const int hi = std::max(lo, w - rad);
+    int s = direct(0);
     out[0] = s;
-    const int lead_end = std::min(w, rad + 1);
-    for (int x = 1; x < lead_end; ++x) {
+    for (int x = 1; x < lo; ++x) {
         s += in[std::min(x + rad, w - 1)] - in[0];
         out[x] = s;
     }
-    const int mid_end = std::max(lead_end, w - rad);
-    for (int x = lead_end; x < mid_end; ++x) {
+    const int len = (hi - lo) / 4;
+    if (len > 0) {
+        const int x0 = lo;
+        const int x1 = lo + len;
+        const int x2 = lo + 2 * len;
+        const int x3 = lo + 3 * len;
+        int s0 = out[x0 - 1];
+        int s1 = direct(x1 - 1);
+        int s2 = direct(x2 - 1);
+        int s3 = direct(x3 - 1);
+        for (int i = 0; i < len; ++i) {
+            s0 += in[x0 + i + rad] - in[x0 + i - rad - 1];
+            s1 += in[x1 + i + rad] - in[x1 + i - rad - 1];
+            s2 += in[x2 + i + rad] - in[x2 + i - rad - 1];
+            s3 += in[x3 + i + rad] - in[x3 + i - rad - 1];
+            out[x0 + i] = s0;
+            out[x1 + i] = s1;
+            out[x2 + i] = s2;
+            out[x3 + i] = s3;
+        }
+        s = s3;
+    }
+    for (int x = lo + 4 * len; x < hi; ++x) {
         s += in[x + rad] - in[x - rad - 1];
         out[x] = s;
     }
-    for (int x = mid_end; x < w; ++x) {
+    for (int x = hi; x < w; ++x) {
         s += in[w - 1] - in[std::max(x - rad - 1, 0)];
         out[x] = s;
     }
@@ -331,6 +358,7 @@ void BlobDetector::smoothedSignalT() {
     map_cols_ = sw;
     map_rows_ = sh;
     map_.resize(static_cast<std::size_t>(sw) * static_cast<std::size_t>(sh));
+    row_flags_.assign(static_cast<std::size_t>(sw) + 8, 0);
     block_sums_.resize(static_cast<std::size_t>(sw) * static_cast<std::size_t>(sh));
     for (int sy = 0; sy < sh; ++sy) {
         int* out = block_sums_.data() + static_cast<std::size_t>(sy) * sw;
@@ -409,6 +437,7 @@ void BlobDetector::smoothedSignalT() {
             out[x] = sign *
                      (static_cast<float>(col_sums2_[static_cast<std::size_t>(x)]) * inv_area - bg);
         }
+        flagRow(sy);
     }
 }
 
@@ -424,6 +453,7 @@ void BlobDetector::bandPassT() {
     map_cols_ = w;
     map_rows_ = h;
     map_.resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
+    row_flags_.assign(static_cast<std::size_t>(w) + 8, 0);
     const int k = oddAtLeast1(diameter_px_);
     const int rad = k / 2;
     const float sign = static_cast<float>(polarity_sign_);
@@ -474,6 +504,31 @@ void BlobDetector::bandPassT() {
             out[x] = static_cast<float>(gauss_row[x]) * g_scale -
                      static_cast<float>(box_row[x]) * b_scale;
         }
+        flagRow(y);
+    }
+}
+
+void BlobDetector::flagRow(int y) {
+    // Above the floor and not below either horizontal neighbour, branch-free (it vectorises),
+    // while the row just computed is in the cache; the few flagged pixels are listed.
+    const int w = map_cols_;
+    const float* s = map_.data() + static_cast<std::size_t>(y) * w;
+    const float floor = score_min_;
+    unsigned char* flags = row_flags_.data();
+    flags[0] = (s[0] >= floor) & (w < 2 || s[0] >= s[1]);
+    for (int x = 1; x < w - 1; ++x)
+        flags[x] = (s[x] >= floor) & (s[x] >= s[x - 1]) & (s[x] >= s[x + 1]);
+    if (w > 1)
+        flags[w - 1] = (s[w - 1] >= floor) & (s[w - 1] >= s[w - 2]);
+    for (int x0 = 0; x0 < w; x0 += 8) {
+        std::uint64_t word;
+        std::memcpy(&word, flags + x0, sizeof word);
+        if (word == 0)
+            continue;
+        for (int x = x0; x < std::min(w, x0 + 8); ++x) {
+            if (flags[x])
+                peaks_.push_back(y * w + x);
+        }
     }
 }
 
@@ -482,6 +537,10 @@ void BlobDetector::findCandidates() {
     const int f = bandpass_ ? 1 : std::min(factor_, std::min(plane_.cols, plane_.rows) / 3);
     const int fac = std::max(1, f);
     tile_px_small_ = fac;
+    // The smoothed map of an object that just reaches the threshold everywhere is ≈ half of
+    // it at the centre (disc area over box area, minus the halo); below that it is noise.
+    score_min_ = static_cast<float>(0.3 * last_threshold_);
+    peaks_.clear();
     if (bandpass_) {
         if (eight_bit) {
             bandPassT<unsigned char>();
@@ -494,53 +553,37 @@ void BlobDetector::findCandidates() {
         smoothedSignalT<unsigned short>();
     }
 
-    // Local maxima over the minimum separation (a dilation, but only where the map is above
-    // the floor, which is a small part of the frame). The smoothed map of an object that just
-    // reaches the threshold everywhere is ≈ half of it at the centre (disc area over box area,
-    // minus the halo); below that it is noise.
+    // Local maxima over the minimum separation (a dilation, evaluated only at the flagged
+    // pixels, a small part of the frame).
     const int r = std::max(1, static_cast<int>(std::lround(0.5 * separation_px_ / fac)));
-    const float score_min = static_cast<float>(0.3 * last_threshold_);
     const int w = map_cols_;
     const int h = map_rows_;
     const float* m = map_.data();
-    row_flags_.resize(static_cast<std::size_t>(w) + 8);
-    unsigned char* flags = row_flags_.data();
-    for (int y = 0; y < h; ++y) {
+    for (const int p : peaks_) {
+        const int y = p / w;
+        const int x = p - y * w;
         const float* s = m + static_cast<std::size_t>(y) * w;
-        // Above the floor and not below either horizontal neighbour, branch-free (it
-        // vectorises); the few flagged pixels are then checked one by one.
-        flags[0] = s[0] >= score_min && (w < 2 || s[0] >= s[1]);
-        for (int x = 1; x < w - 1; ++x)
-            flags[x] = (s[x] >= score_min) & (s[x] >= s[x - 1]) & (s[x] >= s[x + 1]);
-        if (w > 1)
-            flags[w - 1] = (s[w - 1] >= score_min) & (s[w - 1] >= s[w - 2]);
-        std::fill(flags + w, flags + w + 8, 0);
-        for (int x0 = 0; x0 < w; x0 += 8) {
-            std::uint64_t word;
-            std::memcpy(&word, flags + x0, sizeof word);
-            if (word == 0)
-                continue;
-            for (int x = x0; x < std::min(w, x0 + 8); ++x) {
-                if (!flags[x])
-                    continue;
-                const float v = s[x];
-                if ((y > 0 && s[x - w] > v) || (y + 1 < h && s[x + w] > v))
-                    continue;
-                const int y_lo = std::max(0, y - r);
-                const int y_hi = std::min(h - 1, y + r);
-                const int x_lo = std::max(0, x - r);
-                const int x_hi = std::min(w - 1, x + r);
-                bool larger = false;
-                for (int yy = y_lo; yy <= y_hi && !larger; ++yy) {
-                    const float* q = m + static_cast<std::size_t>(yy) * w;
-                    for (int xx = x_lo; xx <= x_hi; ++xx)
-                        larger |= q[xx] > v;
-                }
-                if (larger)
-                    continue;
-                candidates_.push_back({x * fac + fac / 2, y * fac + fac / 2, v});
-            }
-        }
+        const float v = s[x];
+        if ((y > 0 && s[x - w] > v) || (y + 1 < h && s[x + w] > v))
+            continue;
+        // Rows nearest first: a larger pixel is most likely close by.
+        const int x_lo = std::max(0, x - r);
+        const int x_hi = std::min(w - 1, x + r);
+        const auto rowLarger = [&](int yy) {
+            if (yy < 0 || yy >= h)
+                return false;
+            const float* q = m + static_cast<std::size_t>(yy) * w;
+            bool any = false;
+            for (int xx = x_lo; xx <= x_hi; ++xx)
+                any |= q[xx] > v;
+            return any;
+        };
+        bool larger = false;
+        for (int dy = 0; dy <= r && !larger; ++dy)
+            larger = rowLarger(y - dy) || (dy > 0 && rowLarger(y + dy));
+        if (larger)
+            continue;
+        candidates_.push_back({x * fac + fac / 2, y * fac + fac / 2, v});
     }
 }
 

@@ -60,6 +60,7 @@ class BlobDetector {
     void smoothedSignalT();
     template <class T>
     void bandPassT();
+    void flagRow(int y);
     void findCandidates();
     bool measureBandPass(const Candidate& c, Detection& d);
     template <class T>
@@ -106,6 +107,8 @@ class BlobDetector {
     std::vector<float> tile_noise_;
     std::vector<Candidate> candidates_;
     std::vector<unsigned char> row_flags_;
+    std::vector<int> peaks_;  // flagged map pixels (row-major index), in raster order
+    float score_min_{0.0f};
     std::vector<int> stack_;
     std::vector<unsigned char> visited_;
     std::vector<float> window_;
