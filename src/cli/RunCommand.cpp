@@ -110,6 +110,7 @@ struct Totals {
     double wall_s{0.0};
     double latency_median_ms{0.0};
     double latency_p99_ms{0.0};
+    std::string scheduling;  // the threaded loop's; empty in lockstep
 };
 
 void printSummary(std::ostream& out, const Totals& totals, const TelemetrySample& last,
@@ -120,6 +121,8 @@ void printSummary(std::ostream& out, const Totals& totals, const TelemetrySample
     out << "dropped frames: " << totals.dropped << "\n";
     out << "loop latency ms: median " << std::setprecision(3) << totals.latency_median_ms
         << ", p99 " << totals.latency_p99_ms << "\n";
+    if (!totals.scheduling.empty())
+        out << "scheduling: " << totals.scheduling << "\n";
     out << std::setprecision(2);
     out << "robot: " << toString(last.track_state);
     if (last.track_state != RobotTrackState::NoSelection) {
@@ -299,6 +302,7 @@ int runThreaded(pipeline::Devices devices, const pipeline::PipelineSettings& set
         totals.dropped = last->statistics.frames_dropped;
         totals.latency_median_ms = last->statistics.latency_ms_median;
         totals.latency_p99_ms = last->statistics.latency_ms_p99;
+        totals.scheduling = last->scheduling;
     }
     printSummary(out, totals, last ? last->telemetry : TelemetrySample{}, end_reason);
     bool recording_failed = false;

@@ -10,6 +10,7 @@
 #include "microsteer/coils/ActuationModel.h"
 #include "microsteer/pipeline/FieldCommanderFactory.h"
 #include "microsteer/pipeline/LoopCore.h"
+#include "microsteer/pipeline/ThreadPriority.h"
 
 namespace microsteer::pipeline {
 
@@ -80,6 +81,13 @@ class ClosedLoop::Impl {
 
   private:
     void captureLoop() {
+        // One step below the loop thread: a frame reaches the slot promptly, and the loop
+        // thread still preempts the capture thread (the simulator renders on it).
+        if (settings_.loop.realtime_priority) {
+            const ThreadPriorityReport r = requestRealtimePriorityForThisThread(
+                settings_.loop.loop_priority - 1, "capture thread");
+            capture_priority_ = r.realtime ? CapturePriority::Realtime : CapturePriority::Normal;
+        }
         while (!stopping_) {
             Result<FramePtr> grabbed = devices_.camera->grab(kHeartbeat);
             if (grabbed.ok()) {
@@ -95,6 +103,13 @@ class ClosedLoop::Impl {
     }
 
     void steerLoop() {
+        scheduling_ =
+            settings_.loop.realtime_priority
+                ? requestRealtimePriorityForThisThread(settings_.loop.loop_priority, "loop thread")
+                      .text
+                : std::string(
+                      "loop thread: normal priority (real-time priority off in "
+                      "the settings)");
         std::vector<LoopCommand> pending;
         while (!stopping_) {
             LatestFrameSlot::Taken taken =
@@ -135,6 +150,9 @@ class ClosedLoop::Impl {
         snapshot->simulation = devices_.camera->isSimulation();
         snapshot->source_description = devices_.camera->describe();
         snapshot->coil_description = devices_.coils->describe();
+        snapshot->scheduling = scheduling_;
+        if (capture_priority_ == CapturePriority::Normal)
+            snapshot->scheduling += "; capture thread: normal priority";
         snapshot->statistics.frames_dropped = slot_.dropped() + devices_.camera->droppedFrames();
         if (!end_message_.empty())
             snapshot->message = end_message_;
@@ -183,6 +201,9 @@ class ClosedLoop::Impl {
     std::function<void(const std::shared_ptr<const LoopSnapshot>&)> observer_;
 
     std::string end_message_;
+    std::string scheduling_;  // the loop thread's own; it alone touches it
+    enum class CapturePriority { NotYetKnown, Realtime, Normal };
+    std::atomic<CapturePriority> capture_priority_{CapturePriority::NotYetKnown};
     std::uint64_t frames_processed_{0};
     SteadyTime fps_window_start_{};
     std::uint64_t fps_window_frames_{0};

@@ -338,6 +338,12 @@ void coilFields(V& v, S& s) {
     v("camera_mirror", s.camera_mirror);
 }
 
+template <class V, class S>
+void loopFields(V& v, S& s) {
+    v("realtime_priority", s.realtime_priority);
+    v("loop_priority", s.loop_priority);
+}
+
 template <class S, class Fields>
 void writeSection(json& root, const char* name, const S& section, Fields fields) {
     json object = json::object();
@@ -369,6 +375,7 @@ std::string toJson(const PipelineSettings& s) {
     writeSection(root, "tracking", s.tracking, [](auto& v, auto& x) { trackingFields(v, x); });
     writeSection(root, "control", s.control, [](auto& v, auto& x) { controlFields(v, x); });
     writeSection(root, "coils", s.coils, [](auto& v, auto& x) { coilFields(v, x); });
+    writeSection(root, "loop", s.loop, [](auto& v, auto& x) { loopFields(v, x); });
     return root.dump(2);
 }
 
@@ -379,18 +386,19 @@ Result<PipelineSettings> settingsFromJson(const std::string& text,
         const json root = json::parse(text);
         if (!root.is_object())
             throw BadKey("settings: expected a JSON object at the top");
-        static constexpr std::array<std::string_view, 7> kSections{"microsteer_settings_version",
+        static constexpr std::array<std::string_view, 8> kSections{"microsteer_settings_version",
                                                                    "source",
                                                                    "simulation",
                                                                    "detector",
                                                                    "tracking",
                                                                    "control",
-                                                                   "coils"};
+                                                                   "coils",
+                                                                   "loop"};
         for (const auto& [key, unused] : root.items()) {
             if (std::find(kSections.begin(), kSections.end(), key) == kSections.end())
                 throw BadKey(key +
                              ": unknown section (valid: source, simulation, detector, "
-                             "tracking, control, coils)");
+                             "tracking, control, coils, loop)");
         }
         readSection(root, "source", s.source, [](auto& v, auto& x) { sourceFields(v, x); });
         readSection(root, "simulation", s.simulation,
@@ -400,6 +408,7 @@ Result<PipelineSettings> settingsFromJson(const std::string& text,
         readSection(root, "tracking", s.tracking, [](auto& v, auto& x) { trackingFields(v, x); });
         readSection(root, "control", s.control, [](auto& v, auto& x) { controlFields(v, x); });
         readSection(root, "coils", s.coils, [](auto& v, auto& x) { coilFields(v, x); });
+        readSection(root, "loop", s.loop, [](auto& v, auto& x) { loopFields(v, x); });
         s.simulation.validate();
     } catch (const json::parse_error& e) {
         return makeError(ErrorCategory::InvalidArgument, std::string("settings JSON: ") + e.what());
@@ -408,6 +417,10 @@ Result<PipelineSettings> settingsFromJson(const std::string& text,
     }
     if (Result<void> limits = s.coils.limits.validate(); !limits)
         return limits.error();
+    if (s.loop.loop_priority < 2 || s.loop.loop_priority > 99)
+        return makeError(ErrorCategory::InvalidArgument,
+                         "settings: loop.loop_priority must be 2..99 (the capture thread gets "
+                         "one less)");
     if (s.source.um_per_px <= 0.0)
         return makeError(ErrorCategory::InvalidArgument, "settings: source.um_per_px must be > 0");
     return s;

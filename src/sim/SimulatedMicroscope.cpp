@@ -72,6 +72,12 @@ Result<FramePtr> SimulatedMicroscope::grab(std::chrono::milliseconds timeout) {
                 dropped_.fetch_add(1, std::memory_order_relaxed);
                 continue;
             }
+            // Wait first, render after, as a camera exposes at its due time and reads out after.
+            // Rendering ahead, right after handing over the previous frame, holds a core just
+            // when the loop thread wakes up for that frame: on two cores that delayed the coil
+            // command by the whole render (2.5 ms). It also let the world advance before the
+            // loop's command for the previous frame could reach it.
+            std::this_thread::sleep_until(due);
         }
         world_->advance(frame_period_s_);
         ++next_sequence_;

@@ -49,6 +49,9 @@ struct LoopSnapshot {
     bool simulation{false};
     std::string source_description;
     std::string coil_description;
+    // How the loop's threads are scheduled (real-time priority or not, and why); empty in
+    // lockstep, which has no threads of its own.
+    std::string scheduling;
     // The latest thing the user should know (a fault, a lost robot), empty when all is well.
     std::string message;
 };

@@ -41,12 +41,20 @@ struct TrackingSettings {
     double full_detection_interval_s{0.1};  // how often everything in view is detected
 };
 
+struct LoopThreadSettings {
+    // Ask for SCHED_FIFO for the loop thread (and, one step lower, the capture thread); without
+    // the permission they keep normal priority and the loop reports why.
+    bool realtime_priority{true};
+    int loop_priority{20};  // 1..99; the capture thread gets one less
+};
+
 struct PipelineSettings {
     SourceSettings source{};
     sim::SimulationSettings simulation{};
     TrackingSettings tracking{};
     control::ControllerSettings control{};
     CoilSettings coils{};
+    LoopThreadSettings loop{};
 };
 
 }  // namespace microsteer::pipeline

@@ -93,6 +93,8 @@ TEST(ClosedLoopOnTheSimulatedWorld, TheThreadedLoopSteersInRealTimeAndStopsAtZer
     EXPECT_TRUE(s->telemetry.field_on) << toString(s->telemetry.field_off_reason);
     EXPECT_TRUE(s->simulation);
     EXPECT_GT(observed.load(), 0);
+    // Real-time priority is asked for by default; granted or not, the snapshot says which.
+    EXPECT_EQ(s->scheduling.rfind("loop thread: ", 0), 0u) << s->scheduling;
     loop.stop();
     EXPECT_FALSE(loop.running());
     // After stop the world sees zero current: let its lag settle and look at the field.
@@ -100,6 +102,27 @@ TEST(ClosedLoopOnTheSimulatedWorld, TheThreadedLoopSteersInRealTimeAndStopsAtZer
     const FieldVector_mT b = world->field_mT();
     EXPECT_NEAR(b.x, 0.0, 1e-9);
     EXPECT_NEAR(b.y, 0.0, 1e-9);
+}
+
+TEST(ClosedLoopOnTheSimulatedWorld, WithRealtimePriorityOffTheThreadsKeepNormalScheduling) {
+    PipelineSettings settings = quietWorld(15);
+    settings.simulation.realtime = true;
+    settings.simulation.fps = 100.0;
+    settings.loop.realtime_priority = false;
+    Result<Devices> devices = openDevices(settings);
+    ASSERT_TRUE(devices.ok());
+    ClosedLoop loop(std::move(devices.value()), settings);
+    loop.start();
+    const SteadyTime give_up = SteadyClock::now() + std::chrono::seconds(10);
+    std::shared_ptr<const LoopSnapshot> s;
+    while (SteadyClock::now() < give_up && !(s && s->statistics.frames_processed >= 3)) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+        s = loop.latestSnapshot();
+    }
+    loop.stop();
+    ASSERT_TRUE(s);
+    EXPECT_EQ(s->scheduling,
+              "loop thread: normal priority (real-time priority off in the settings)");
 }
 
 TEST(ClosedLoopOnTheSimulatedWorld, EmergencyStopFromAnotherThreadZeroesTheField) {

@@ -4,6 +4,7 @@ microsteer_add_gtest(microsteer_pipeline_tests
     LatestFrameSlotTest.cpp
     LoopCoreSafetyTest.cpp
     SettingsJsonTest.cpp
+    ThreadPriorityTest.cpp
   LIBS microsteer_pipeline
   LABELS unit)
 target_include_directories(microsteer_pipeline_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/pipeline

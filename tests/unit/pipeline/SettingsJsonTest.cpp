@@ -19,6 +19,8 @@ TEST(SettingsJson, RoundTripsEveryChangedValue) {
     s.control.end_of_path = control::EndOfPath::Stop;
     s.coils.spec = "tty:/dev/ttyACM0";
     s.coils.limits.max_abs_A[3] = 1.25;
+    s.loop.realtime_priority = false;
+    s.loop.loop_priority = 42;
 
     const Result<PipelineSettings> back = settingsFromJson(toJson(s));
     ASSERT_TRUE(back.ok()) << back.error().message;
@@ -36,6 +38,8 @@ TEST(SettingsJson, RoundTripsEveryChangedValue) {
     EXPECT_EQ(back->control.end_of_path, control::EndOfPath::Stop);
     EXPECT_EQ(back->coils.spec, "tty:/dev/ttyACM0");
     EXPECT_EQ(back->coils.limits.max_abs_A[3], 1.25);
+    EXPECT_FALSE(back->loop.realtime_priority);
+    EXPECT_EQ(back->loop.loop_priority, 42);
 }
 
 TEST(SettingsJson, AbsentKeysKeepTheDefaults) {
@@ -63,6 +67,11 @@ TEST(SettingsJson, ErrorsNameTheOffendingKey) {
     EXPECT_NE(error_of(R"({"camera": {}})").find("unknown section"), std::string::npos);
     EXPECT_NE(error_of("{not json").find("JSON"), std::string::npos);
     EXPECT_NE(error_of(R"({"coils": {"max_abs_A": [1, 2]}})").find("coils.max_abs_A"),
+              std::string::npos);
+    EXPECT_NE(error_of(R"({"loop": {"realtime_priority": 1}})").find("loop.realtime_priority"),
+              std::string::npos);
+    // The capture thread runs one below the loop thread, so 1 leaves it nowhere to go.
+    EXPECT_NE(error_of(R"({"loop": {"loop_priority": 1}})").find("loop.loop_priority"),
               std::string::npos);
 }
 
