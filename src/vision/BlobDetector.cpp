@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -523,11 +524,19 @@ void BlobDetector::flagRow(int y) {
     for (int x0 = 0; x0 < w; x0 += 8) {
         std::uint64_t word;
         std::memcpy(&word, flags + x0, sizeof word);
-        if (word == 0)
-            continue;
-        for (int x = x0; x < std::min(w, x0 + 8); ++x) {
-            if (flags[x])
-                peaks_.push_back(y * w + x);
+        // Each set byte is 0x01; walk the set bits, first byte first.
+        while (word != 0) {
+            int byte = 0;
+            if constexpr (std::endian::native == std::endian::little) {
+                byte = std::countr_zero(word) / 8;
+                word &= word - 1;
+            } else {
+                const int lead = std::countl_zero(word);
+                byte = lead / 8;
+                word ^= std::uint64_t{1} << (63 - lead);
+            }
+            if (x0 + byte < w)
+                peaks_.push_back(y * w + x0 + byte);
         }
     }
 }
