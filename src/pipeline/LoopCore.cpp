@@ -60,6 +60,8 @@ vision::DetectorSettings detectorFor(const PipelineSettings& s, const ImageToLab
 vision::RobotTrackerSettings robotTrackerFor(const PipelineSettings& s) {
     vision::RobotTrackerSettings r;
     r.max_coast_s = s.tracking.max_coast_s;
+    if (s.tracking.roi_size_um && s.tracking.detector.diameter_um > 0.0)
+        r.roi_half_diameters = *s.tracking.roi_size_um / (2.0 * s.tracking.detector.diameter_um);
     return r;
 }
 
@@ -157,18 +159,26 @@ void LoopCore::handle(const LoopCommand& command, const Frame& current_frame) {
                        telemetry_.mode = modeName(c.settings.mode);
                    },
                    [&](const UpdateDetectorSettings& c) {
-                       settings_.tracking.detector = c.settings;
-                       const vision::DetectorSettings d = detectorFor(settings_, image_to_lab_);
-                       detector_ = vision::BlobDetector(d);
-                       const bool had = robot_tracker_.hasSelection();
-                       const PixelVec at = robot_tracker_.position_px();
-                       robot_tracker_ = vision::RobotTracker(d, robotTrackerFor(settings_));
-                       if (had)
-                           robot_tracker_.selectAt(at);
-                       detections_frame_ = ~0ULL;
+                       TrackingSettings tracking = settings_.tracking;
+                       tracking.detector = c.settings;
+                       applyTrackingSettings(tracking);
                    },
+                   [&](const UpdateTrackingSettings& c) { applyTrackingSettings(c.settings); },
                },
                command);
+}
+
+void LoopCore::applyTrackingSettings(const TrackingSettings& tracking) {
+    settings_.tracking = tracking;
+    const vision::DetectorSettings d = detectorFor(settings_, image_to_lab_);
+    detector_ = vision::BlobDetector(d);
+    // The selection survives a settings change: the new tracker starts where the old one was.
+    const bool had = robot_tracker_.hasSelection();
+    const PixelVec at = robot_tracker_.position_px();
+    robot_tracker_ = vision::RobotTracker(d, robotTrackerFor(settings_));
+    if (had)
+        robot_tracker_.selectAt(at);
+    detections_frame_ = ~0ULL;
 }
 
 void LoopCore::emergencyStop() noexcept {
@@ -399,6 +409,13 @@ void LoopCore::fillSnapshot(LoopSnapshot& s) const {
             track.last.mass, track.last.size_px, track.last.eccentricity});
     }
     s.trail_px.assign(trail_px_.begin(), trail_px_.end());
+    s.search_region_px.reset();
+    if (robot_tracker_.hasSelection()) {
+        const cv::Rect roi = robot_tracker_.lastRoi_px();
+        if (roi.area() > 0)
+            s.search_region_px = PixelRect{PixelVec{roi.x - 0.5, roi.y - 0.5},
+                                           PixelVec{double(roi.width), double(roi.height)}};
+    }
     const auto nodes = controller_.pathNodes();
     s.path_nodes_um.assign(nodes.begin(), nodes.end());
     const auto planned = controller_.plannedPath();

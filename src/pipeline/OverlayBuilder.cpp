@@ -96,6 +96,18 @@ void buildOverlayScene(const LoopSnapshot& snap, const OverlayStyle& style, Over
             {OverlayLayer::Velocity, t.robot_px, t.robot_px + v_px, 2.0, style.velocity});
     }
 
+    // The selected robot's search region: what the ROI size in the Tracking panel changes.
+    if (snap.search_region_px) {
+        const PixelVec a = snap.search_region_px->top_left_px;
+        const PixelVec b = a + snap.search_region_px->size_px;
+        OverlayPolyline& region = polylines.next();
+        region.layer = OverlayLayer::Selection;
+        region.points_px.assign({a, PixelVec{b.x, a.y}, b, PixelVec{a.x, b.y}});
+        region.closed = true;
+        region.thickness_px = 1.0;
+        region.color = style.search_region;
+    }
+
     if (snap.trail_px.size() >= 2) {
         OverlayPolyline& trail = polylines.next();
         trail.layer = OverlayLayer::Trail;

@@ -291,6 +291,7 @@ void trackingFields(V& v, S& s) {
     v("select_radius_um", s.select_radius_um);
     v("max_coast_s", s.max_coast_s);
     v("full_detection_interval_s", s.full_detection_interval_s);
+    v("roi_size_um", s.roi_size_um);
 }
 
 template <class V, class S>
@@ -417,6 +418,13 @@ Result<PipelineSettings> settingsFromJson(const std::string& text,
     }
     if (Result<void> limits = s.coils.limits.validate(); !limits)
         return limits.error();
+    // The search region must hold the whole robot plus its gate, and stay cheap to search.
+    if (s.tracking.roi_size_um &&
+        !(*s.tracking.roi_size_um >= 2.0 * s.tracking.detector.diameter_um &&
+          *s.tracking.roi_size_um <= 40.0 * s.tracking.detector.diameter_um))
+        return makeError(ErrorCategory::InvalidArgument,
+                         "settings: tracking.roi_size_um must be between 2 and 40 robot diameters "
+                         "(detector.diameter_um), or null for the default of 4");
     if (s.loop.loop_priority < 2 || s.loop.loop_priority > 99)
         return makeError(ErrorCategory::InvalidArgument,
                          "settings: loop.loop_priority must be 2..99 (the capture thread gets "

@@ -9,6 +9,7 @@
 
 #include "microsteer/control/ControllerSettings.h"
 #include "microsteer/core/Vec2.h"
+#include "microsteer/pipeline/PipelineSettings.h"
 #include "microsteer/vision/DetectorSettings.h"
 
 namespace microsteer::pipeline {
@@ -36,8 +37,13 @@ struct UpdateControllerSettings {
 struct UpdateDetectorSettings {
     vision::DetectorSettings settings;
 };
+// Everything about tracking at once: the detector and the selected robot's search region.
+struct UpdateTrackingSettings {
+    TrackingSettings settings;
+};
 
-using LoopCommand = std::variant<SelectRobotAt, ClearSelection, SetTarget, SetPath, ClearGoal, Arm,
-                                 Disarm, UpdateControllerSettings, UpdateDetectorSettings>;
+using LoopCommand =
+    std::variant<SelectRobotAt, ClearSelection, SetTarget, SetPath, ClearGoal, Arm, Disarm,
+                 UpdateControllerSettings, UpdateDetectorSettings, UpdateTrackingSettings>;
 
 }  // namespace microsteer::pipeline

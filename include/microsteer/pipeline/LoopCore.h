@@ -55,6 +55,8 @@ class LoopCore {
     void selectNearest(const Frame& frame, PixelVec point_px, double radius_px);
     void ensureDetections(const Frame& frame);
     void commandZero();
+    // Rebuilds the detector and the robot tracker; keeps the selection where it is.
+    void applyTrackingSettings(const TrackingSettings& tracking);
     void setMessage(std::string text) { message_ = std::move(text); }
 
     CoilDriver& coils_;

@@ -25,6 +25,13 @@ struct LoopStatistics {
     double latency_ms_p99{0.0};
 };
 
+// A rectangle of the image in pixel coordinates (origin at the centre of pixel (0,0)), so
+// pixel (x, y)'s square runs from x - 0.5 to x + 0.5.
+struct PixelRect {
+    PixelVec top_left_px{};
+    PixelVec size_px{};
+};
+
 struct LoopSnapshot {
     FramePtr frame;
     TelemetrySample telemetry{};
@@ -34,6 +41,8 @@ struct LoopSnapshot {
     std::vector<ParticleRecord> particles;
     // The selected robot's recent positions, oldest first.
     std::vector<PixelVec> trail_px;
+    // Where the selected robot was searched for in this frame; unset without a selection.
+    std::optional<PixelRect> search_region_px;
     // The path as the controller follows it (resampled nodes), and a planned detour.
     std::vector<LabVec_um> path_nodes_um;
     std::vector<LabVec_um> planned_path_um;

@@ -11,6 +11,7 @@ namespace microsteer::pipeline {
 struct OverlayStyle {
     OverlayColor detection{0, 200, 255, 255};
     OverlayColor selection{255, 220, 0, 255};
+    OverlayColor search_region{255, 220, 0, 120};  // the selection's colour, faint
     OverlayColor trail{255, 140, 0, 255};
     OverlayColor velocity{0, 255, 0, 255};
     OverlayColor field{255, 0, 255, 255};

@@ -2,6 +2,7 @@
 // Every setting of a session, in one value: the same JSON the CLI's --config takes and the
 // GUI's Session > Export writes (see pipeline/SettingsJson.h).
 
+#include <optional>
 #include <string>
 
 #include "microsteer/camera/GenicamSettings.h"
@@ -39,6 +40,10 @@ struct TrackingSettings {
     double select_radius_um{10.0};          // a click selects the nearest robot within this
     double max_coast_s{0.5};                // robot not found for longer: lost, field off
     double full_detection_interval_s{0.1};  // how often everything in view is detected
+    // Side of the square the selected robot is searched in, around its predicted position.
+    // Larger follows faster or jerkier motion at more cost per frame; unset: four robot
+    // diameters (18.8 µm for a 4.7 µm bead).
+    std::optional<double> roi_size_um{};
 };
 
 struct LoopThreadSettings {

@@ -3,6 +3,7 @@ microsteer_add_gtest(microsteer_pipeline_tests
     LatencyWindowTest.cpp
     LatestFrameSlotTest.cpp
     LoopCoreSafetyTest.cpp
+    LoopCoreSearchRegionTest.cpp
     SettingsJsonTest.cpp
     ThreadPriorityTest.cpp
   LIBS microsteer_pipeline

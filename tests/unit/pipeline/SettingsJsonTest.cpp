@@ -19,6 +19,7 @@ TEST(SettingsJson, RoundTripsEveryChangedValue) {
     s.control.end_of_path = control::EndOfPath::Stop;
     s.coils.spec = "tty:/dev/ttyACM0";
     s.coils.limits.max_abs_A[3] = 1.25;
+    s.tracking.roi_size_um = 30.0;
     s.loop.realtime_priority = false;
     s.loop.loop_priority = 42;
 
@@ -38,6 +39,8 @@ TEST(SettingsJson, RoundTripsEveryChangedValue) {
     EXPECT_EQ(back->control.end_of_path, control::EndOfPath::Stop);
     EXPECT_EQ(back->coils.spec, "tty:/dev/ttyACM0");
     EXPECT_EQ(back->coils.limits.max_abs_A[3], 1.25);
+    ASSERT_TRUE(back->tracking.roi_size_um);
+    EXPECT_EQ(*back->tracking.roi_size_um, 30.0);
     EXPECT_FALSE(back->loop.realtime_priority);
     EXPECT_EQ(back->loop.loop_priority, 42);
 }
@@ -69,6 +72,9 @@ TEST(SettingsJson, ErrorsNameTheOffendingKey) {
     EXPECT_NE(error_of(R"({"coils": {"max_abs_A": [1, 2]}})").find("coils.max_abs_A"),
               std::string::npos);
     EXPECT_NE(error_of(R"({"loop": {"realtime_priority": 1}})").find("loop.realtime_priority"),
+              std::string::npos);
+    // 4.7 um robots: 5 um cannot hold one and its gate.
+    EXPECT_NE(error_of(R"({"tracking": {"roi_size_um": 5.0}})").find("tracking.roi_size_um"),
               std::string::npos);
     // The capture thread runs one below the loop thread, so 1 leaves it nowhere to go.
     EXPECT_NE(error_of(R"({"loop": {"loop_priority": 1}})").find("loop.loop_priority"),
