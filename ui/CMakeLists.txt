@@ -6,8 +6,14 @@ qt_standard_project_setup()
 add_library(microsteer_ui STATIC
   AppOptions.cpp
   AppOptions.h
+  AppSession.cpp
+  AppSession.h
   ClosedLoopPort.cpp
   ClosedLoopPort.h
+  CoilBackendChoice.cpp
+  CoilBackendChoice.h
+  CoilsPanel.cpp
+  CoilsPanel.h
   ControlPanel.cpp
   ControlPanel.h
   CurrentBars.cpp
@@ -29,6 +35,10 @@ add_library(microsteer_ui STATIC
   SessionFile.h
   SnapshotScene.cpp
   SnapshotScene.h
+  SourceChoice.cpp
+  SourceChoice.h
+  SourcePanel.cpp
+  SourcePanel.h
   TerminationSignals.cpp
   TerminationSignals.h
   Theme.cpp

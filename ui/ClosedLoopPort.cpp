@@ -2,6 +2,8 @@
 
 #include <utility>
 
+#include "microsteer/pipeline/FieldCommanderFactory.h"
+
 namespace microsteer::ui {
 
 Result<std::unique_ptr<ClosedLoopPort>> ClosedLoopPort::start(
@@ -19,6 +21,13 @@ std::unique_ptr<ClosedLoopPort> ClosedLoopPort::start(pipeline::Devices devices,
     std::unique_ptr<ClosedLoopPort> port(new ClosedLoopPort());
     port->settings_ = settings;
     port->startLoop(std::move(devices));
+    return port;
+}
+
+std::unique_ptr<ClosedLoopPort> ClosedLoopPort::stopped(
+    const pipeline::PipelineSettings& settings) {
+    std::unique_ptr<ClosedLoopPort> port(new ClosedLoopPort());
+    port->settings_ = settings;
     return port;
 }
 
@@ -96,6 +105,11 @@ Result<void> ClosedLoopPort::restart(const pipeline::PipelineSettings& settings)
     stop();
     loop_.reset();
     settings_ = settings;
+    // The loop cannot start without a field commander: refuse bad limits or a bad calibration
+    // file here, as an error, before any device is opened.
+    if (auto commander = pipeline::makeFieldCommander(settings.coils); !commander) {
+        return commander.error();
+    }
     Result<pipeline::Devices> devices = pipeline::openDevices(settings);
     if (!devices) {
         return devices.error();

@@ -20,6 +20,9 @@ class ClosedLoopPort : public LoopPort {
     // Starts the loop on devices the caller opened (a test wrapping the coil driver).
     static std::unique_ptr<ClosedLoopPort> start(pipeline::Devices devices,
                                                  const pipeline::PipelineSettings& settings);
+    // A port with no loop yet, holding the settings (the app when its devices cannot be
+    // opened: the window opens anyway and the user picks others, see AppSession).
+    static std::unique_ptr<ClosedLoopPort> stopped(const pipeline::PipelineSettings& settings);
     ~ClosedLoopPort() override;
 
     std::shared_ptr<const pipeline::LoopSnapshot> latestSnapshot() const override;

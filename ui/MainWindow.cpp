@@ -18,11 +18,13 @@
 #include <numbers>
 #include <utility>
 
+#include "CoilsPanel.h"
 #include "ControlPanel.h"
 #include "CurrentBars.h"
 #include "PlotsPanel.h"
 #include "RecordControl.h"
 #include "SessionFile.h"
+#include "SourcePanel.h"
 #include "TrackingPanel.h"
 #include "VideoView.h"
 
@@ -139,6 +141,7 @@ MainWindow::MainWindow(LoopPort& loop, SceneBuilder build_scene, QWidget* parent
 }
 
 MainWindow::~MainWindow() {
+    saveLayout();
     record_->stop();
     // Whatever way the window goes, the coils end at zero and the loop's threads are joined.
     loop_.stop();
@@ -275,22 +278,13 @@ void MainWindow::buildActions() {
 void MainWindow::buildDocks() {
     auto* coils = new QDockWidget(tr("Coils"), this);
     coils->setObjectName("CoilsDock");
-    auto* coils_body = new QWidget(coils);
-    auto* coils_layout = new QVBoxLayout(coils_body);
-    bars_ = new CurrentBars(coils_body);
-    coil_status_label_ = new QLabel(coils_body);
-    coil_status_label_->setWordWrap(true);
-    auto* big_stop = new QPushButton(tr("STOP"), coils_body);
-    big_stop->setObjectName("bigStopButton");
-    big_stop->setMinimumHeight(56);
-    big_stop->setFocusPolicy(Qt::NoFocus);
-    big_stop->setToolTip(stop_action_->toolTip());
-    connect(big_stop, &QPushButton::clicked, this, &MainWindow::emergencyStop);
-    coils_layout->addWidget(bars_);
-    coils_layout->addWidget(coil_status_label_);
-    coils_layout->addWidget(big_stop);
-    coils_layout->addStretch(1);
-    coils->setWidget(coils_body);
+    coils_ = new CoilsPanel(loop_, coils);
+    bars_ = coils_->bars();
+    coil_status_label_ = coils_->statusLabel();
+    connect(coils_, &CoilsPanel::stopRequested, this, &MainWindow::emergencyStop);
+    connect(coils_, &CoilsPanel::failed, this, &MainWindow::onDevicesFailed);
+    connect(coils_, &CoilsPanel::connected, this, &MainWindow::onDevicesStarted);
+    coils->setWidget(coils_);
     addDockWidget(Qt::RightDockWidgetArea, coils);
 
     auto* state = new QDockWidget(tr("Robot"), this);
@@ -311,6 +305,19 @@ void MainWindow::buildDocks() {
     resizeDocks({plots}, {220}, Qt::Vertical);
     resizeDocks({coils}, {330}, Qt::Horizontal);
 
+    auto* source = new QDockWidget(tr("Source"), this);
+    source->setObjectName("SourceDock");
+    source_ = new SourcePanel(loop_, source);
+    connect(source_, &SourcePanel::failed, this, &MainWindow::onDevicesFailed);
+    connect(source_, &SourcePanel::started, this, &MainWindow::onDevicesStarted);
+    connect(source_, &SourcePanel::stopped, this, [this] {
+        statusBar()->showMessage(tr("Loop stopped: coils at zero. Start (Source panel) runs "
+                                    "it again."),
+                                 8000);
+    });
+    source->setWidget(source_);
+    addDockWidget(Qt::LeftDockWidgetArea, source);
+
     auto* control = new QDockWidget(tr("Control"), this);
     control->setObjectName("ControlDock");
     control_ = new ControlPanel(loop_, control);
@@ -324,9 +331,16 @@ void MainWindow::buildDocks() {
     tracking_ = new TrackingPanel(loop_, tracking);
     tracking->setWidget(tracking_);
     addDockWidget(Qt::LeftDockWidgetArea, tracking);
+    // Source and Tracking are set up once per session, Control is used while steering: the
+    // first two share a place so that all three fit beside the video.
+    tabifyDockWidget(source, tracking);
+    source->raise();
+    // The side columns run the full height; the plots take the width under the video only.
+    setCorner(Qt::BottomLeftCorner, Qt::LeftDockWidgetArea);
+    setCorner(Qt::BottomRightCorner, Qt::RightDockWidgetArea);
 
     QMenu* panels = menuBar()->addMenu(tr("&Panels"));
-    for (QDockWidget* dock : {coils, state, plots, control, tracking}) {
+    for (QDockWidget* dock : {source, coils, state, plots, control, tracking}) {
         panels->addAction(dock->toggleViewAction());
     }
 }
@@ -378,6 +392,7 @@ void MainWindow::showSnapshot(const std::shared_ptr<const pipeline::LoopSnapshot
                                   : tr("disarmed"));
     state_label_->setStyleSheet(t.armed ? "color:#ff9f43;font-weight:bold" : "color:#9aa3ad");
 
+    source_->showSourceDescription(s.source_description);
     bars_->setCurrents(s.coils.commanded_A, s.coils.measured_A);
     QString coil_text = QString::fromStdString(s.coil_description) + "\n";
     coil_text += s.coils.connected ? tr("connected") : tr("NOT connected");
@@ -466,6 +481,8 @@ bool MainWindow::importSettingsFrom(const QString& path) {
     showMessage({}, false);
     control_->setSettings(done->settings.control);
     tracking_->setSettings(done->settings.tracking.detector);
+    source_->setSettings(done->settings);
+    coils_->setSettings(done->settings.coils);
     statusBar()->showMessage(done->restarted ? tr("Settings imported; the loop restarted with "
                                                   "the new devices")
                                              : tr("Settings imported and applied"),
@@ -494,11 +511,37 @@ void MainWindow::emergencyStop() {
     statusBar()->showMessage(tr("Emergency stop"), 8000);
 }
 
-void MainWindow::closeEvent(QCloseEvent* event) {
-    poll_timer_->stop();
+void MainWindow::showStartFailure(const QString& source_spec, const QString& coil_spec,
+                                  const QString& message) {
+    session_error_ = tr("The devices did not open (source %1, coils %2): %3. The loop is "
+                        "stopped. Pick another source in the Source panel and press Start, or "
+                        "other coils in the Coils panel and press Connect.")
+                         .arg(source_spec, coil_spec, message);
+    source_->showStatus(
+        tr("Stopped: %1 and %2 did not open at start-up.").arg(source_spec, coil_spec));
+    showMessage(session_error_, true);
+}
+
+void MainWindow::onDevicesFailed(const QString& message) {
+    session_error_ = message;
+    showMessage(session_error_, true);
+}
+
+void MainWindow::onDevicesStarted(const QString& what) {
+    session_error_.clear();
+    showMessage({}, false);
+    statusBar()->showMessage(tr("Loop running on %1").arg(what), 6000);
+}
+
+void MainWindow::saveLayout() {
     QSettings settings;
     settings.setValue("window/geometry", saveGeometry());
     settings.setValue("window/state", saveState());
+}
+
+void MainWindow::closeEvent(QCloseEvent* event) {
+    poll_timer_->stop();
+    saveLayout();
     record_->stop();
     loop_.stop();
     emit closed();

@@ -25,6 +25,8 @@ class PlotsPanel;
 class ControlPanel;
 class TrackingPanel;
 class RecordControl;
+class SourcePanel;
+class CoilsPanel;
 
 // Fills the overlay scene for a snapshot (pipeline::buildOverlayScene in the app).
 using SceneBuilder = std::function<void(const pipeline::LoopSnapshot&, OverlayScene&)>;
@@ -45,6 +47,11 @@ class MainWindow : public QMainWindow {
     ControlPanel* controlPanel() const { return control_; }
     TrackingPanel* trackingPanel() const { return tracking_; }
     RecordControl* recordControl() const { return record_; }
+    SourcePanel* sourcePanel() const { return source_; }
+    CoilsPanel* coilsPanel() const { return coils_; }
+    // The devices did not open at start-up: says so in the error strip with what to do.
+    void showStartFailure(const QString& source_spec, const QString& coil_spec,
+                          const QString& message);
     // Session > Export / Import without the file dialog; false (and the error strip) on error.
     bool exportSettingsTo(const QString& path);
     bool importSettingsFrom(const QString& path);
@@ -63,6 +70,10 @@ class MainWindow : public QMainWindow {
     void showMessage(const QString& text, bool is_error);
     void onCursor(std::optional<PixelVec> at_px);
     void emergencyStop();
+    // Dock layout and geometry into QSettings (on close and on destruction).
+    void saveLayout();
+    void onDevicesFailed(const QString& message);
+    void onDevicesStarted(const QString& what);
 
     LoopPort& loop_;
     SceneBuilder build_scene_;
@@ -92,6 +103,8 @@ class MainWindow : public QMainWindow {
     ControlPanel* control_{nullptr};
     TrackingPanel* tracking_{nullptr};
     RecordControl* record_{nullptr};
+    SourcePanel* source_{nullptr};
+    CoilsPanel* coils_{nullptr};
 };
 
 }  // namespace microsteer::ui

@@ -1,5 +1,6 @@
 // The desktop app's composition root: parse the command line, open the devices, start the
-// loop, show the window. Closing the window stops the loop (coils to zero, threads joined).
+// loop, show the window (also when the devices do not open: the window says why and the loop
+// waits stopped). Closing the window stops the loop (coils to zero, threads joined).
 #include <QApplication>
 #include <QScreen>
 #include <QTimer>
@@ -9,9 +10,7 @@
 #include <iostream>
 
 #include "AppOptions.h"
-#include "ClosedLoopPort.h"
-#include "MainWindow.h"
-#include "SnapshotScene.h"
+#include "AppSession.h"
 #include "TerminationSignals.h"
 #include "Theme.h"
 #include "microsteer/pipeline/SettingsJson.h"
@@ -58,15 +57,15 @@ int main(int argc, char** argv) {
     ui::TerminationSignalWatcher termination_watcher(
         [&app](int) { QMetaObject::invokeMethod(&app, "quit", Qt::QueuedConnection); });
 
-    Result<std::unique_ptr<ui::ClosedLoopPort>> port = ui::ClosedLoopPort::start(settings);
-    if (!port) {
-        std::cerr << "microsteer: cannot start: " << port.error().message << "\n";
-        return 1;
+    ui::AppSession session = ui::openAppSession(settings);
+    if (session.start_error) {
+        // Also on the terminal, for whoever started the app from a shell.
+        std::cerr << "microsteer: the devices did not open: " << session.start_error->message
+                  << " (pick others in the Source / Coils panels)\n";
     }
     int status = 0;
     {
-        ui::MainWindow window(*port.value(), ui::buildSnapshotScene);
-        window.setSelectRadius_um(settings.tracking.select_radius_um);
+        ui::MainWindow& window = *session.window;
         window.show();
         if (options.quit_after_s) {
             const int after_ms = static_cast<int>(std::lround(*options.quit_after_s * 1000.0));
@@ -86,6 +85,7 @@ int main(int argc, char** argv) {
         if (status == 0)
             status = qt_status;
     }
-    port.value()->stop();
+    session.window.reset();
+    session.port->stop();
     return status;
 }

@@ -41,13 +41,21 @@ class FakeLoop : public LoopPort {
         session.tracking.detector = s;
     }
     Result<void> restart(const pipeline::PipelineSettings& s) override {
+        // Like the real port: the new settings are the session's even when opening fails.
         session = s;
         ++restart_count;
+        restarts.push_back(s);
+        if (restart_error) {
+            return *restart_error;
+        }
         return {};
     }
 
     pipeline::PipelineSettings session;
     int restart_count{0};
+    // Every restart's settings, oldest first; set restart_error to make restarts fail.
+    std::vector<pipeline::PipelineSettings> restarts;
+    std::optional<Error> restart_error;
 
     std::shared_ptr<const pipeline::LoopSnapshot> snapshot;
     std::optional<PixelVec> selected_px;

@@ -1,0 +1,67 @@
+#include "SourceChoice.h"
+
+#include <charconv>
+#include <string_view>
+
+namespace microsteer::ui {
+namespace {
+
+bool takePrefix(std::string_view& text, std::string_view prefix) {
+    if (!text.starts_with(prefix))
+        return false;
+    text.remove_prefix(prefix.size());
+    return true;
+}
+
+}  // namespace
+
+std::string SourceChoice::toSpec() const {
+    switch (kind) {
+        case SourceKind::Simulated:
+            return "sim";
+        case SourceKind::Camera:
+            return "opencv:" + std::to_string(camera_index);
+        case SourceKind::Genicam:
+            return "genicam:" + genicam_id;
+        case SourceKind::VideoFile:
+            return "file:" + video_path;
+        case SourceKind::ImageSequence:
+            return "images:" + image_pattern;
+        case SourceKind::Other:
+            return other_spec;
+    }
+    return other_spec;
+}
+
+SourceChoice SourceChoice::fromSpec(const std::string& spec) {
+    SourceChoice c;
+    std::string_view rest = spec;
+    if (spec.empty() || spec == "sim") {
+        c.kind = SourceKind::Simulated;
+    } else if (takePrefix(rest, "opencv:")) {
+        int index = 0;
+        const auto [end, ec] = std::from_chars(rest.data(), rest.data() + rest.size(), index);
+        if (ec == std::errc() && end == rest.data() + rest.size() && index >= 0) {
+            c.kind = SourceKind::Camera;
+            c.camera_index = index;
+        } else {
+            c.kind = SourceKind::Other;
+            c.other_spec = spec;
+        }
+    } else if (takePrefix(rest, "genicam:")) {
+        c.kind = SourceKind::Genicam;
+        c.genicam_id = std::string(rest);
+    } else if (takePrefix(rest, "file:")) {
+        c.kind = SourceKind::VideoFile;
+        c.video_path = std::string(rest);
+    } else if (takePrefix(rest, "images:")) {
+        c.kind = SourceKind::ImageSequence;
+        c.image_pattern = std::string(rest);
+    } else {
+        c.kind = SourceKind::Other;
+        c.other_spec = spec;
+    }
+    return c;
+}
+
+}  // namespace microsteer::ui
