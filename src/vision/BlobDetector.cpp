@@ -112,6 +112,10 @@ BlobDetector::BlobDetector(DetectorSettings settings) : settings_(settings) {
                   ? settings_.downsample
                   : std::max(1, static_cast<int>(std::floor(diameter_px_ / 5.0)));
 
+    // A tile side of L px gives at most 32 samples (every pixel below 32 px, else at least 2 px
+    // apart), so this capacity is never exceeded, whatever the region size.
+    samples_.reserve(static_cast<std::size_t>(4 * kSamplesPerTileSide * kSamplesPerTileSide));
+
     mask_r_px_ = std::max(1, static_cast<int>(std::floor(0.5 * diameter_px_)));
     const int r = mask_r_px_;
     const int side = 2 * r + 1;
@@ -144,6 +148,7 @@ Result<void> BlobDetector::detectInRegion(const cv::Mat& image, cv::Rect roi_px,
 Result<void> BlobDetector::run(const cv::Mat& image, cv::Rect roi, std::vector<Detection>& out) {
     out.clear();
     candidates_.clear();
+    plane_ = cv::Mat();  // lastCoverage() must not look at an earlier frame
     if (image.empty()) {
         return makeError(ErrorCategory::InvalidArgument,
                          "BlobDetector: the frame is empty; pass a decoded image");
@@ -157,10 +162,8 @@ Result<void> BlobDetector::run(const cv::Mat& image, cv::Rect roi, std::vector<D
                              "; expected 8- or 16-bit with 1 (grey), 3 (BGR) or 4 (BGRA) channels");
     }
     region_ = roi & cv::Rect(0, 0, image.cols, image.rows);
-    if (region_.width < 3 || region_.height < 3) {
-        plane_ = cv::Mat();
+    if (region_.width < 3 || region_.height < 3)
         return {};
-    }
 
     selectChannel(image, region_);
     const bool eight_bit = depth == CV_8U;
@@ -550,6 +553,14 @@ void BlobDetector::findCandidates() {
     // it at the centre (disc area over box area, minus the halo); below that it is noise.
     score_min_ = static_cast<float>(0.3 * last_threshold_);
     peaks_.clear();
+    {
+        // Peaks and candidates are map pixels, so the map size bounds both: reserved once per
+        // map size, they never grow in steady state, however the scene changes.
+        const std::size_t map_px = static_cast<std::size_t>(plane_.cols / fac) *
+                                   static_cast<std::size_t>(plane_.rows / fac);
+        peaks_.reserve(map_px);
+        candidates_.reserve(map_px);
+    }
     if (bandpass_) {
         if (eight_bit) {
             bandPassT<unsigned char>();
@@ -939,6 +950,9 @@ void BlobDetector::mergeDuplicates(std::vector<Detection>& out) {
     const std::size_t n = out.size();
     if (n < 2)
         return;
+    // Sized like the caller's vector, so they grow only when it does.
+    order_.reserve(out.capacity());
+    removed_.reserve(out.capacity());
     order_.resize(n);
     std::iota(order_.begin(), order_.end(), 0);
     std::sort(order_.begin(), order_.end(), [&](int a, int b) {

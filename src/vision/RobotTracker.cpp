@@ -9,6 +9,9 @@ namespace microsteer::vision {
 namespace {
 
 constexpr std::size_t kScratchCapacity = 64;
+// Lost with more than this fraction of the robot's disc above threshold: something covers
+// the place where it should be (an object too large or too odd to be detected as a bead).
+constexpr double kOccludedCoverage = 0.5;
 
 const Detection* nearest(PixelVec p, std::span<const Detection> detections, double max_dist_px) {
     const Detection* best = nullptr;
@@ -58,6 +61,7 @@ void RobotTracker::startAt(PixelVec position_px, const Detection* detection) {
     selected_ = true;
     lost_ = false;
     have_time_ = false;
+    occluder_count_ = 0;
     position_px_ = position_px;
     velocity_px_s_ = {};
     size_px_ = detection ? detection->size_px : 0.0;
@@ -66,6 +70,34 @@ void RobotTracker::startAt(PixelVec position_px, const Detection* detection) {
     last_.position_px = position_px;
     if (detection)
         last_.detection = *detection;
+}
+
+void RobotTracker::rememberOccluders(PixelVec expected_px, double radius_px) {
+    // Whatever is near the expected position at the moment the robot vanished is not the robot.
+    occluder_count_ = 0;
+    for (const Detection& d : scratch_) {
+        if (occluder_count_ == kMaxOccluders)
+            break;
+        if ((d.position_px - expected_px).squaredNorm() <= radius_px * radius_px)
+            occluders_px_[occluder_count_++] = d.position_px;
+    }
+}
+
+void RobotTracker::followOccluders(double radius_px) {
+    // Each remembered object moves to the nearest detection within radius_px (objects are at
+    // least a diameter apart, so this is the same object); one not seen stays where it was.
+    for (std::size_t i = 0; i < occluder_count_; ++i) {
+        if (const Detection* d = nearest(occluders_px_[i], scratch_, radius_px))
+            occluders_px_[i] = d->position_px;
+    }
+}
+
+bool RobotTracker::isOccluder(PixelVec p_px, double radius_px) const {
+    for (std::size_t i = 0; i < occluder_count_; ++i) {
+        if ((occluders_px_[i] - p_px).squaredNorm() <= radius_px * radius_px)
+            return true;
+    }
+    return false;
 }
 
 void RobotTracker::clear() {
@@ -107,10 +139,14 @@ TrackUpdate RobotTracker::update(const cv::Mat& image, double time_s) {
         last_roi_px_ = cv::Rect(x0, y0, side, side) & cv::Rect(0, 0, image.cols, image.rows);
         // A frame the detector cannot read is treated like a frame without the robot.
         if (detector_.detectInRegion(image, last_roi_px_, scratch_)) {
+            if (lost_)
+                followOccluders(d_px);
             double best_d2 = radius_px * radius_px;
             for (const Detection& d : scratch_) {
                 const double d2 = (d.position_px - predicted).squaredNorm();
                 if (d2 > best_d2)
+                    continue;
+                if (lost_ && isOccluder(d.position_px, 0.25 * d_px))
                     continue;
                 if (size_px_ > 0.0 &&
                     std::abs(d.size_px - size_px_) > settings_.max_size_change * size_px_) {
@@ -132,6 +168,7 @@ TrackUpdate RobotTracker::update(const cv::Mat& image, double time_s) {
             velocity_px_s_ = {};
         }
         position_px_ = found->position_px;
+        occluder_count_ = 0;
         size_px_ = size_px_ > 0.0 ? size_px_ + 0.1 * (found->size_px - size_px_) : found->size_px;
         last_seen_s_ = time_s;
         lost_ = false;
@@ -152,13 +189,15 @@ TrackUpdate RobotTracker::update(const cv::Mat& image, double time_s) {
             lost_ = true;
             position_px_ = predicted;
             velocity_px_s_ = {};
+            rememberOccluders(predicted, settings_.reacquire_diameters * d_px);
         }
         u.status = TrackStatus::Lost;
         u.position_px = position_px_;
         u.time_since_seen_s = since_seen_s;
         if (!in_view) {
             u.reason = LostReason::LeftView;
-        } else if (nearest(predicted, scratch_, d_px)) {
+        } else if (nearest(predicted, scratch_, d_px) ||
+                   detector_.lastCoverage(predicted, 0.5 * d_px) >= kOccludedCoverage) {
             u.reason = LostReason::Occluded;
         } else {
             u.reason = LostReason::TooFaint;

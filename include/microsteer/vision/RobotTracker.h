@@ -7,10 +7,16 @@
 // diameter: a neighbour passing close by is outside the gate, so it is never taken. When the
 // robot is not found it coasts on the prediction for at most max_coast_s, then it is Lost with
 // a reason; a Lost robot is re-acquired when a detection appears within reacquire_radius of
-// where it was expected.
+// where it was expected. The objects that were there when it was lost (what occludes it) are
+// remembered and followed, and never taken for the robot.
+//
+// Steady-state updates allocate nothing (the detector's buffers and the detection scratch keep
+// their capacity; tests/unit/vision/NoAllocationTest.cpp counts it).
 
 #include <opencv2/core/mat.hpp>
 
+#include <array>
+#include <cstddef>
 #include <optional>
 #include <span>
 #include <vector>
@@ -66,6 +72,13 @@ class RobotTracker {
 
   private:
     void startAt(PixelVec position_px, const Detection* detection);
+    void rememberOccluders(PixelVec expected_px, double radius_px);
+    void followOccluders(double radius_px);
+    bool isOccluder(PixelVec p_px, double radius_px) const;
+
+    // At most this many objects near the lost robot are remembered (a crowd beyond that is
+    // rare within two diameters, and a fixed array keeps the update allocation-free).
+    static constexpr std::size_t kMaxOccluders = 8;
 
     BlobDetector detector_;
     RobotTrackerSettings settings_;
@@ -81,6 +94,8 @@ class RobotTracker {
     double size_px_{0.0};  // running size of the robot
     TrackUpdate last_{};
     cv::Rect last_roi_px_{};
+    std::array<PixelVec, kMaxOccluders> occluders_px_{};
+    std::size_t occluder_count_{0};
 };
 
 }  // namespace microsteer::vision
