@@ -120,16 +120,19 @@ void report(benchmark::State& state, std::vector<double> us) {
     state.counters["samples"] = static_cast<double>(us.size());
 }
 
-std::unique_ptr<coils::AmplifierDriver> openDriver(const PtyAmplifier& amp) {
+// io_priority: the driver's I/O thread SCHED_FIFO priority, 0 = normal scheduling.
+std::unique_ptr<coils::AmplifierDriver> openDriver(const PtyAmplifier& amp, int io_priority = 0) {
     coils::AmplifierSpec spec;
     spec.device = "tty:" + amp.path();
+    spec.options.io_thread_priority = io_priority;
     auto d = coils::openAmplifierDriver(spec);
     return d.ok() ? std::move(d.value()) : nullptr;
 }
 
+// Arg: the I/O thread's real-time priority (0 = normal, the baseline; 21 = the default).
 void BM_StatusRoundTrip(benchmark::State& state) {
     PtyAmplifier amp;
-    auto d = openDriver(amp);
+    auto d = openDriver(amp, static_cast<int>(state.range(0)));
     if (!d) {
         state.SkipWithError("cannot open the pty amplifier");
         return;
@@ -144,11 +147,17 @@ void BM_StatusRoundTrip(benchmark::State& state) {
     }
     report(state, std::move(us));
 }
-BENCHMARK(BM_StatusRoundTrip)->Iterations(500)->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK(BM_StatusRoundTrip)
+    ->Arg(0)
+    ->Arg(21)
+    ->Iterations(500)
+    ->Unit(benchmark::kMicrosecond)
+    ->UseRealTime();
 
+// Arg: the I/O thread's real-time priority (0 = normal, the baseline; 21 = the default).
 void BM_EmergencyStopToZeroOnTheWire(benchmark::State& state) {
     PtyAmplifier amp;
-    auto d = openDriver(amp);
+    auto d = openDriver(amp, static_cast<int>(state.range(0)));
     if (!d) {
         state.SkipWithError("cannot open the pty amplifier");
         return;
@@ -176,6 +185,8 @@ void BM_EmergencyStopToZeroOnTheWire(benchmark::State& state) {
     report(state, std::move(us));
 }
 BENCHMARK(BM_EmergencyStopToZeroOnTheWire)
+    ->Arg(0)
+    ->Arg(21)
     ->Iterations(200)
     ->Unit(benchmark::kMicrosecond)
     ->UseRealTime();

@@ -9,6 +9,7 @@
 #include "SerialTransferLink.h"
 #include "V1Link.h"
 #include "microsteer/core/Clock.h"
+#include "microsteer/core/ThreadPriority.h"
 
 namespace microsteer::coils {
 
@@ -114,6 +115,11 @@ CoilCurrents_A AmplifierDriver::limits_A() const {
     return limits_A_;
 }
 
+std::string AmplifierDriver::ioThreadScheduling() const {
+    const std::lock_guard lock(mutex_);
+    return io_thread_scheduling_;
+}
+
 std::optional<v1::HelloInfo> AmplifierDriver::firmware() const {
     const std::lock_guard lock(mutex_);
     return hello_;
@@ -187,6 +193,12 @@ Result<CoilStatus> AmplifierDriver::queryStatus(milliseconds timeout) {
 }
 
 void AmplifierDriver::run() {
+    if (options_.io_thread_priority > 0) {
+        const ThreadPriorityReport r = requestRealtimePriorityForThisThread(
+            options_.io_thread_priority, "amplifier I/O thread");
+        const std::lock_guard lock(mutex_);
+        io_thread_scheduling_ = r.text;
+    }
     IoState io;
     io.link = protocol_ == WireProtocol::V1
                   ? std::unique_ptr<LinkProtocol>(std::make_unique<V1Link>())

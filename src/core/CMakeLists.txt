@@ -1,12 +1,14 @@
-# core: value types shared by every part. STL and Eigen only: no Qt, no OpenCV, no I/O.
+# core: value types shared by every part. STL and Eigen only: no Qt, no OpenCV, no I/O (the one
+# OS call is a thread asking for real-time scheduling, ThreadPriority).
 add_library(microsteer_core STATIC
   OverlayScene.cpp
   Result.cpp
   Telemetry.cpp
+  ThreadPriority.cpp
 )
 target_include_directories(microsteer_core PUBLIC
   ${MICROSTEER_INCLUDE_DIR}
   ${PROJECT_BINARY_DIR}/generated
 )
-target_link_libraries(microsteer_core PUBLIC Eigen3::Eigen)
+target_link_libraries(microsteer_core PUBLIC Eigen3::Eigen Threads::Threads)
 microsteer_target_defaults(microsteer_core)

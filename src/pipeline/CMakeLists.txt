@@ -9,7 +9,6 @@ add_library(microsteer_pipeline STATIC
   OverlayBuilder.cpp
   SettingsJson.cpp
   SnapshotRecorder.cpp
-  ThreadPriority.cpp
   TrialHarness.cpp
 )
 target_link_libraries(microsteer_pipeline PUBLIC

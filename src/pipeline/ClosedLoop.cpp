@@ -8,9 +8,9 @@
 #include "LatestFrameSlot.h"
 #include "SnapshotPool.h"
 #include "microsteer/coils/ActuationModel.h"
+#include "microsteer/core/ThreadPriority.h"
 #include "microsteer/pipeline/FieldCommanderFactory.h"
 #include "microsteer/pipeline/LoopCore.h"
-#include "microsteer/pipeline/ThreadPriority.h"
 
 namespace microsteer::pipeline {
 

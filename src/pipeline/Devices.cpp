@@ -99,6 +99,9 @@ Result<Devices> openDevices(const PipelineSettings& settings) {
                                               static_cast<std::uint32_t>(settings.coils.baud));
         if (!spec)
             return spec.error();
+        // The amplifier's I/O thread puts emergency stops on the wire: one above the loop.
+        spec.value().options.io_thread_priority =
+            settings.loop.realtime_priority ? settings.loop.loop_priority + 1 : 0;
         Result<std::unique_ptr<CoilDriver>> amplifier = coils::openAmplifier(spec.value());
         if (!amplifier)
             return amplifier.error();

@@ -425,10 +425,10 @@ Result<PipelineSettings> settingsFromJson(const std::string& text,
         return makeError(ErrorCategory::InvalidArgument,
                          "settings: tracking.roi_size_um must be between 2 and 40 robot diameters "
                          "(detector.diameter_um), or null for the default of 4");
-    if (s.loop.loop_priority < 2 || s.loop.loop_priority > 99)
+    if (s.loop.loop_priority < 2 || s.loop.loop_priority > 98)
         return makeError(ErrorCategory::InvalidArgument,
-                         "settings: loop.loop_priority must be 2..99 (the capture thread gets "
-                         "one less)");
+                         "settings: loop.loop_priority must be 2..98 (the capture thread gets "
+                         "one less, an amplifier's I/O thread one more)");
     if (s.source.um_per_px <= 0.0)
         return makeError(ErrorCategory::InvalidArgument, "settings: source.um_per_px must be > 0");
     return s;

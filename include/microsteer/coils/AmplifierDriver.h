@@ -52,6 +52,9 @@ struct AmplifierDriverOptions {
     double mismatch_rel{0.10};
     std::chrono::milliseconds mismatch_settle{150};
     int mismatch_consecutive{3};
+    // The I/O thread puts stops on the wire; with real-time priority (SCHED_FIFO, above the
+    // loop thread) a busy machine cannot delay that. 0: normal priority.
+    int io_thread_priority{21};
 };
 
 class AmplifierDriver final : public CoilDriver {
@@ -75,6 +78,8 @@ class AmplifierDriver final : public CoilDriver {
     // The effective per-coil limits (configured, narrowed by the amplifier's HELLO).
     CoilCurrents_A limits_A() const;
     std::optional<v1::HelloInfo> firmware() const;
+    // How the I/O thread is scheduled (real-time or not, and why); empty until it has started.
+    std::string ioThreadScheduling() const;
 
   private:
     struct IoState;
@@ -92,6 +97,7 @@ class AmplifierDriver final : public CoilDriver {
     CoilStatus status_{};
     CoilCurrents_A limits_A_{};
     std::optional<v1::HelloInfo> hello_;
+    std::string io_thread_scheduling_;
     enum class Connection { Connecting, Connected, Failed } connection_{Connection::Connecting};
     Error connection_error_{};
     CoilCurrents_A pending_currents_{};

@@ -47,10 +47,11 @@ struct TrackingSettings {
 };
 
 struct LoopThreadSettings {
-    // Ask for SCHED_FIFO for the loop thread (and, one step lower, the capture thread); without
-    // the permission they keep normal priority and the loop reports why.
+    // Ask for SCHED_FIFO for the loop thread, the capture thread and an amplifier's I/O thread;
+    // without the permission they keep normal priority and the loop reports why.
     bool realtime_priority{true};
-    int loop_priority{20};  // 1..99; the capture thread gets one less
+    // 2..98: the capture thread gets one less, an amplifier's I/O thread one more.
+    int loop_priority{20};
 };
 
 struct PipelineSettings {

@@ -213,6 +213,19 @@ TEST(AmplifierDriverInMemory, DestructorSafeStops) {
     EXPECT_FALSE(rig.peer->armed());
 }
 
+TEST(AmplifierDriverInMemory, TheIoThreadSaysHowItIsScheduled) {
+    // By default it asks for real-time priority; granted or refused, it says which.
+    Rig rig(WireProtocol::V1);
+    ASSERT_TRUE(rig.driver->waitConnected(5s).ok());
+    EXPECT_EQ(rig.driver->ioThreadScheduling().rfind("amplifier I/O thread: ", 0), 0u)
+        << rig.driver->ioThreadScheduling();
+    AmplifierDriverOptions normal;
+    normal.io_thread_priority = 0;
+    Rig plain(WireProtocol::V1, normal);
+    ASSERT_TRUE(plain.driver->waitConnected(5s).ok());
+    EXPECT_EQ(plain.driver->ioThreadScheduling(), "");
+}
+
 TEST(AmplifierDriverInMemory, SerialTransferStopSendsAZeroCommand) {
     Rig rig(WireProtocol::SerialTransfer);
     ASSERT_TRUE(rig.driver->waitConnected(5s).ok());

@@ -5,7 +5,6 @@ microsteer_add_gtest(microsteer_pipeline_tests
     LoopCoreSafetyTest.cpp
     LoopCoreSearchRegionTest.cpp
     SettingsJsonTest.cpp
-    ThreadPriorityTest.cpp
   LIBS microsteer_pipeline
   LABELS unit)
 target_include_directories(microsteer_pipeline_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/pipeline

@@ -8,7 +8,7 @@
 
 #include <string>
 
-namespace microsteer::pipeline {
+namespace microsteer {
 
 struct ThreadPriorityReport {
     bool realtime{false};  // SCHED_FIFO granted
@@ -21,4 +21,4 @@ struct ThreadPriorityReport {
 ThreadPriorityReport requestRealtimePriorityForThisThread(int priority,
                                                           const std::string& thread_name);
 
-}  // namespace microsteer::pipeline
+}  // namespace microsteer

@@ -1,4 +1,4 @@
-#include "microsteer/pipeline/ThreadPriority.h"
+#include "microsteer/core/ThreadPriority.h"
 
 #include <gtest/gtest.h>
 #include <pthread.h>
@@ -6,7 +6,7 @@
 
 #include <thread>
 
-namespace microsteer::pipeline {
+namespace microsteer {
 namespace {
 
 struct Observed {
@@ -52,4 +52,4 @@ TEST(ThreadPriority, AnOutOfRangePriorityIsRefusedWithTheRange) {
 }
 
 }  // namespace
-}  // namespace microsteer::pipeline
+}  // namespace microsteer

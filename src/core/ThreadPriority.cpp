@@ -1,4 +1,4 @@
-#include "microsteer/pipeline/ThreadPriority.h"
+#include "microsteer/core/ThreadPriority.h"
 
 #include <pthread.h>
 #include <sched.h>
@@ -6,7 +6,7 @@
 #include <cerrno>
 #include <cstring>
 
-namespace microsteer::pipeline {
+namespace microsteer {
 
 ThreadPriorityReport requestRealtimePriorityForThisThread(int priority,
                                                           const std::string& thread_name) {
@@ -35,4 +35,4 @@ ThreadPriorityReport requestRealtimePriorityForThisThread(int priority,
     return report;
 }
 
-}  // namespace microsteer::pipeline
+}  // namespace microsteer
