@@ -128,6 +128,8 @@ CoilsPanel::CoilsPanel(LoopPort& loop, QWidget* parent) : QWidget(parent), loop_
     bars_ = new CurrentBars(this);
     status_ = new QLabel(this);
     status_->setWordWrap(true);
+    // Until the first snapshot (none comes while the loop is stopped).
+    status_->setText(tr("No loop running: coils not driven."));
     auto* big_stop = new QPushButton(tr("STOP"), this);
     big_stop->setObjectName("bigStopButton");
     big_stop->setMinimumHeight(56);

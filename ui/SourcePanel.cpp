@@ -234,13 +234,13 @@ void SourcePanel::buildGenicamPage(QStackedWidget* pages) {
     device_layout->addWidget(refresh_);
     form->addRow(tr("Camera"), device_row);
 
-    set_exposure_ = new QCheckBox(this);
+    set_exposure_ = new QCheckBox(tr("set"), this);
     set_exposure_->setObjectName("genicamSetExposure");
     set_exposure_->setToolTip(tr("Unchecked: keep the camera's own exposure"));
     exposure_us_ = doubleBox(this, "genicamExposure", 1.0, 1e7, 100.0, 0, tr(" µs"),
                              tr("ExposureTime requested at open; the camera may round it"));
     form->addRow(tr("Exposure"), row(this, {set_exposure_, exposure_us_}));
-    set_gain_ = new QCheckBox(this);
+    set_gain_ = new QCheckBox(tr("set"), this);
     set_gain_->setObjectName("genicamSetGain");
     set_gain_->setToolTip(tr("Unchecked: keep the camera's own gain"));
     gain_dB_ = doubleBox(this, "genicamGain", -20.0, 60.0, 0.5, 1, tr(" dB"),
@@ -429,6 +429,7 @@ void SourcePanel::setSettings(const pipeline::PipelineSettings& s) {
     kind_->setCurrentIndex(index(c.kind));
     shown_kind_ = c.kind;
     pages_->setCurrentIndex(index(c.kind));
+    fitPages();
     fps_->setValue(rates_[index(c.kind)].fps);
     um_per_px_->setValue(rates_[index(c.kind)].um_per_px);
     updateEnabled();
@@ -438,9 +439,20 @@ void SourcePanel::onKindChanged() {
     rates_[index(shown_kind_)] = {fps_->value(), um_per_px_->value()};
     shown_kind_ = kind();
     pages_->setCurrentIndex(index(shown_kind_));
+    fitPages();
     fps_->setValue(rates_[index(shown_kind_)].fps);
     um_per_px_->setValue(rates_[index(shown_kind_)].um_per_px);
     updateEnabled();
+}
+
+void SourcePanel::fitPages() {
+    // A stack is as tall as its tallest page unless the hidden ones say they need nothing.
+    for (int i = 0; i < pages_->count(); ++i) {
+        const QSizePolicy::Policy p =
+            i == pages_->currentIndex() ? QSizePolicy::Preferred : QSizePolicy::Ignored;
+        pages_->widget(i)->setSizePolicy(p, p);
+    }
+    pages_->updateGeometry();
 }
 
 void SourcePanel::updateEnabled() {

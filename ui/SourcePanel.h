@@ -66,6 +66,7 @@ class SourcePanel : public QWidget {
     void onKindChanged();
     void showGenicamDevices(const std::vector<GenicamDeviceInfo>& devices);
     void updateEnabled();
+    void fitPages();
     void restoreValues();
     void saveValues() const;
     SourceKind kind() const;
