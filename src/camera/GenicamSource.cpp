@@ -319,6 +319,8 @@ class GenicamSource::Impl {
             << s.pixel_format;
         if (s.frame_rate_fps > 0.0)
             out << ", " << s.frame_rate_fps << " fps";
+        // The values the camera took (read back), which may differ from those requested.
+        out << ", exposure " << s.exposure_us << " us, gain " << s.gain_dB << " dB";
         out << ")";
         return out.str();
     }
