@@ -268,8 +268,8 @@ bool CoilsPanel::connectCoils() {
     if (Result<void> started = loop_.restart(s); !started) {
         connect_status_->setText(
             tr("Not connected: %1 did not open; the loop is stopped.").arg(spec));
-        emit failed(tr("Cannot connect the coils %1: %2. %3 The loop is stopped; fix it in the "
-                       "Coils panel and press Connect.")
+        emit failed(tr("Cannot start with the coils %1: %2. %3 The loop is stopped; fix it "
+                       "in the Coils panel and press Connect.")
                         .arg(spec, QString::fromStdString(started.error().message),
                              hintFor(choice().backend)));
         return false;

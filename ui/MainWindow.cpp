@@ -304,6 +304,8 @@ void MainWindow::buildDocks() {
     addDockWidget(Qt::BottomDockWidgetArea, plots);
     resizeDocks({plots}, {220}, Qt::Vertical);
     resizeDocks({coils}, {330}, Qt::Horizontal);
+    // The Robot dock needs about seven lines once a robot is selected.
+    resizeDocks({coils, state}, {560, 170}, Qt::Vertical);
 
     auto* source = new QDockWidget(tr("Source"), this);
     source->setObjectName("SourceDock");
