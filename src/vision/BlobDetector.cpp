@@ -442,6 +442,7 @@ void BlobDetector::smoothedSignalT() {
                      (static_cast<float>(col_sums2_[static_cast<std::size_t>(x)]) * inv_area - bg);
         }
         flagRow(sy);
+        confirmPeaks(sy - peak_radius_);
     }
 }
 
@@ -509,6 +510,7 @@ void BlobDetector::bandPassT() {
                      static_cast<float>(box_row[x]) * b_scale;
         }
         flagRow(y);
+        confirmPeaks(y - peak_radius_);
     }
 }
 
@@ -552,7 +554,9 @@ void BlobDetector::findCandidates() {
     // The smoothed map of an object that just reaches the threshold everywhere is ≈ half of
     // it at the centre (disc area over box area, minus the halo); below that it is noise.
     score_min_ = static_cast<float>(0.3 * last_threshold_);
+    peak_radius_ = std::max(1, static_cast<int>(std::lround(0.5 * separation_px_ / fac)));
     peaks_.clear();
+    peaks_done_ = 0;
     {
         // Peaks and candidates are map pixels, so the map size bounds both: reserved once per
         // map size, they never grow in steady state, however the scene changes.
@@ -573,14 +577,24 @@ void BlobDetector::findCandidates() {
         smoothedSignalT<unsigned short>();
     }
 
+    confirmPeaks(map_rows_ - 1);
+}
+
+void BlobDetector::confirmPeaks(int last_row) {
     // Local maxima over the minimum separation (a dilation, evaluated only at the flagged
-    // pixels, a small part of the frame).
-    const int r = std::max(1, static_cast<int>(std::lround(0.5 * separation_px_ / fac)));
+    // pixels, a small part of the frame). Called by the map producers as soon as the rows
+    // within the separation below a peak exist, so the rows it reads are still in the cache.
+    const int r = peak_radius_;
+    const int fac = tile_px_small_;
     const int w = map_cols_;
     const int h = map_rows_;
     const float* m = map_.data();
-    for (const int p : peaks_) {
+    const std::size_t end = peaks_.size();
+    for (; peaks_done_ < end; ++peaks_done_) {
+        const int p = peaks_[peaks_done_];
         const int y = p / w;
+        if (y > last_row)
+            break;
         const int x = p - y * w;
         const float* s = m + static_cast<std::size_t>(y) * w;
         const float v = s[x];
@@ -645,20 +659,21 @@ bool BlobDetector::regionArea(const float* window, int stride, int ww, int wh, i
         seen[y * pw] = 1;
         seen[y * pw + pw - 1] = 1;
     }
-    stack_.reserve(2 * n);
-    stack_.clear();
+    // At most n pixels are ever pushed (each once): a raw stack in a buffer of that size.
+    if (stack_.size() < 2 * n)
+        stack_.resize(2 * n);
+    int* const stack = stack_.data();
+    int top = 0;
     const int seed_p = (sy + 1) * pw + sx + 1;
     seen[seed_p] = 1;
-    stack_.push_back(seed_p);
-    stack_.push_back(sy * stride + sx);
+    stack[top++] = seed_p;
+    stack[top++] = sy * stride + sx;
     int count = 0;
     const int pad_offsets[4] = {-1, 1, -pw, pw};
     const int win_offsets[4] = {-1, 1, -stride, stride};
-    while (!stack_.empty()) {
-        const int w_i = stack_.back();
-        stack_.pop_back();
-        const int p = stack_.back();
-        stack_.pop_back();
+    while (top > 0) {
+        const int w_i = stack[--top];
+        const int p = stack[--top];
         ++count;
         for (int k = 0; k < 4; ++k) {
             const int q = p + pad_offsets[k];
@@ -667,8 +682,8 @@ bool BlobDetector::regionArea(const float* window, int stride, int ww, int wh, i
             seen[q] = 1;
             const int wq = w_i + win_offsets[k];
             if (window[wq] >= thr) {
-                stack_.push_back(q);
-                stack_.push_back(wq);
+                stack[top++] = q;
+                stack[top++] = wq;
             }
         }
     }

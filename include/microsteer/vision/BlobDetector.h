@@ -62,6 +62,7 @@ class BlobDetector {
     void bandPassT();
     void flagRow(int y);
     void findCandidates();
+    void confirmPeaks(int last_row);
     bool measureBandPass(const Candidate& c, Detection& d);
     template <class T>
     bool measureRadialT(const Candidate& c, Detection& d);
@@ -109,6 +110,8 @@ class BlobDetector {
     std::vector<unsigned char> row_flags_;
     std::vector<int> peaks_;  // flagged map pixels (row-major index), in raster order
     float score_min_{0.0f};
+    int peak_radius_{1};
+    std::size_t peaks_done_{0};
     std::vector<int> stack_;
     std::vector<unsigned char> visited_;
     std::vector<float> window_;
