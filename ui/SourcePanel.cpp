@@ -15,6 +15,7 @@
 #include <QStackedWidget>
 #include <QVBoxLayout>
 
+#include <algorithm>
 #include <climits>
 #include <utility>
 
@@ -338,7 +339,10 @@ pipeline::PipelineSettings SourcePanel::settingsFrom(pipeline::PipelineSettings 
     s.simulation.offset_deg =
         random_offset_->isChecked() ? std::nullopt : std::optional<double>(offset_deg_->value());
     s.simulation.noise_scale = noise_scale_->value();
-    s.simulation.seed = static_cast<std::uint64_t>(seed_->value());
+    // The box holds 31 bits: a larger seed from a config file stays unless the user edits it.
+    const auto shown_seed = static_cast<std::uint64_t>(seed_->value());
+    if (shown_seed != std::min<std::uint64_t>(s.simulation.seed, INT_MAX))
+        s.simulation.seed = shown_seed;
     const double fps = fps_->value();
     switch (c.kind) {
         case SourceKind::Simulated:

@@ -221,6 +221,25 @@ class DevicePanelsTest : public QObject {
         QCOMPARE(loop_->restarts.back().coils.spec, std::string("sim"));
     }
 
+    void coilsRefreshListsWhatIsPluggedInAndKeepsTheTypedPort() {
+        CoilsPanel* panel = window_->coilsPanel();
+        auto* backend = panel->findChild<QComboBox*>("coilBackend");
+        auto* device = panel->findChild<QComboBox*>("coilDevice");
+        backend->setCurrentIndex(static_cast<int>(CoilBackend::SerialPort));
+        device->setEditText("/dev/ttyTYPED");
+        panel->refreshDevices();
+        QCOMPARE(device->currentText(), QStringLiteral("/dev/ttyTYPED"));
+        // Says what it found, even when it is nothing (containers have no ports).
+        QVERIFY(panel->findChild<QLabel*>("coilConnectStatus")->text().contains("serial port"));
+    }
+
+    void aLargeSeedFromAConfigSurvivesAStart() {
+        loop_->session.simulation.seed = 1ull << 40;
+        window_->sourcePanel()->setSettings(loop_->session);
+        click("sourceStart");
+        QCOMPARE(loop_->restarts.back().simulation.seed, std::uint64_t{1} << 40);
+    }
+
     void aFailingConnectShowsTheError() {
         loop_->restart_error = Error{ErrorCategory::Disconnected, "tty:/dev/ttyNONE: no such port"};
         auto* backend = window_->coilsPanel()->findChild<QComboBox*>("coilBackend");
