@@ -541,7 +541,7 @@ void BlobDetector::flagRow(int y) {
                 word ^= std::uint64_t{1} << (63 - lead);
             }
             if (x0 + byte < w)
-                peaks_.push_back(y * w + x0 + byte);
+                peaks_.push_back({x0 + byte, y});
         }
     }
 }
@@ -556,14 +556,14 @@ void BlobDetector::findCandidates() {
     score_min_ = static_cast<float>(0.3 * last_threshold_);
     peak_radius_ = std::max(1, static_cast<int>(std::lround(0.5 * separation_px_ / fac)));
     peaks_.clear();
-    peaks_done_ = 0;
     {
-        // Peaks and candidates are map pixels, so the map size bounds both: reserved once per
-        // map size, they never grow in steady state, however the scene changes.
-        const std::size_t map_px = static_cast<std::size_t>(plane_.cols / fac) *
-                                   static_cast<std::size_t>(plane_.rows / fac);
-        peaks_.reserve(map_px);
-        candidates_.reserve(map_px);
+        // Candidates are map pixels and the pending peaks are at most the map rows within the
+        // separation: those bounds are reserved once per map size, so the buffers never grow
+        // in steady state, however the scene changes.
+        const std::size_t cols = static_cast<std::size_t>(plane_.cols / fac);
+        const std::size_t rows = static_cast<std::size_t>(plane_.rows / fac);
+        peaks_.reserve(cols * static_cast<std::size_t>(peak_radius_ + 1));
+        candidates_.reserve(cols * rows);
     }
     if (bandpass_) {
         if (eight_bit) {
@@ -589,13 +589,12 @@ void BlobDetector::confirmPeaks(int last_row) {
     const int w = map_cols_;
     const int h = map_rows_;
     const float* m = map_.data();
-    const std::size_t end = peaks_.size();
-    for (; peaks_done_ < end; ++peaks_done_) {
-        const int p = peaks_[peaks_done_];
-        const int y = p / w;
+    std::size_t done = 0;
+    for (; done < peaks_.size(); ++done) {
+        const int x = peaks_[done].x;
+        const int y = peaks_[done].y;
         if (y > last_row)
             break;
-        const int x = p - y * w;
         const float* s = m + static_cast<std::size_t>(y) * w;
         const float v = s[x];
         if ((y > 0 && s[x - w] > v) || (y + 1 < h && s[x + w] > v))
@@ -619,6 +618,8 @@ void BlobDetector::confirmPeaks(int last_row) {
             continue;
         candidates_.push_back({x * fac + fac / 2, y * fac + fac / 2, v});
     }
+    // Only the rows still waiting for their lower neighbours stay (at most peak_radius_ + 1).
+    peaks_.erase(peaks_.begin(), peaks_.begin() + static_cast<std::ptrdiff_t>(done));
 }
 
 bool BlobDetector::regionArea(const float* window, int stride, int ww, int wh, int cx0, int cy0,

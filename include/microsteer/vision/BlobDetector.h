@@ -108,10 +108,13 @@ class BlobDetector {
     std::vector<float> tile_noise_;
     std::vector<Candidate> candidates_;
     std::vector<unsigned char> row_flags_;
-    std::vector<int> peaks_;  // flagged map pixels (row-major index), in raster order
+    struct Peak {
+        int x;
+        int y;
+    };
+    std::vector<Peak> peaks_;  // flagged map pixels not yet confirmed, in raster order
     float score_min_{0.0f};
     int peak_radius_{1};
-    std::size_t peaks_done_{0};
     std::vector<int> stack_;
     std::vector<unsigned char> visited_;
     std::vector<float> window_;
