@@ -19,6 +19,9 @@ if [[ $status -ne 2 ]]; then
   exit 1
 fi
 unset QT_QPA_PLATFORM
+# The app remembers its layout and panel values: keep the user's own config out of this.
+export XDG_CONFIG_HOME="$out/config"
+rm -rf "$XDG_CONFIG_HOME"
 xvfb-run -a -s "-screen 0 1600x1000x24" "$app" --screenshot "$shot" --quit-after 3
 python3 - "$shot" <<'PY'
 import struct, sys, zlib
