@@ -268,10 +268,17 @@ bool CoilsPanel::connectCoils() {
     if (Result<void> started = loop_.restart(s); !started) {
         connect_status_->setText(
             tr("Not connected: %1 did not open; the loop is stopped.").arg(spec));
+        // The source and the coils open together: the error may be the camera's.
+        const QString source_too =
+            s.source.spec == "sim"
+                ? QString()
+                : tr(" If it names the source (%1), pick another in the Source panel and press "
+                     "Start.")
+                      .arg(QString::fromStdString(s.source.spec));
         emit failed(tr("Cannot start with the coils %1: %2. %3 The loop is stopped; fix it "
-                       "in the Coils panel and press Connect.")
+                       "in the Coils panel and press Connect.%4")
                         .arg(spec, QString::fromStdString(started.error().message),
-                             hintFor(choice().backend)));
+                             hintFor(choice().backend), source_too));
         return false;
     }
     bars_->setLimit_A(

@@ -476,10 +476,16 @@ bool SourcePanel::start() {
     saveValues();
     if (Result<void> started = loop_.restart(s); !started) {
         status_->setText(tr("Stopped: %1 did not open.").arg(spec));
+        // The source and the coils open together: the error may be the amplifier's.
+        const QString coils_too =
+            s.coils.spec == "sim" ? QString()
+                                  : tr(" If it names the amplifier (%1), pick other coils in the "
+                                       "Coils panel and press Connect.")
+                                        .arg(QString::fromStdString(s.coils.spec));
         emit failed(tr("Cannot start on source %1: %2. %3 The loop is stopped, the coils are "
-                       "at zero; fix it in the Source panel and press Start.")
+                       "at zero; fix it in the Source panel and press Start.%4")
                         .arg(spec, QString::fromStdString(started.error().message),
-                             hintFor(choice().kind)));
+                             hintFor(choice().kind), coils_too));
         return false;
     }
     status_->setText(tr("Running on %1.").arg(spec));

@@ -251,6 +251,16 @@ class DevicePanelsTest : public QObject {
         QVERIFY(banner->isVisible());
         QVERIFY2(banner->text().contains("no such port") && banner->text().contains("Connect"),
                  qPrintable(banner->text()));
+
+        // Now the source fails with those coils still chosen: the strip points at both panels.
+        window_->sourcePanel()
+            ->findChild<QComboBox*>("sourceKind")
+            ->setCurrentIndex(static_cast<int>(SourceKind::Simulated));
+        click("sourceStart");
+        QCOMPARE(loop_->restarts.back().coils.spec, std::string("tty:/dev/ttyNONE"));
+        QVERIFY2(
+            banner->text().contains("Coils panel") && banner->text().contains("tty:/dev/ttyNONE"),
+            qPrintable(banner->text()));
     }
 
     void importShowsTheDeviceSettingsInThePanels() {
