@@ -471,6 +471,9 @@ void SourcePanel::updateEnabled() {
 }
 
 bool SourcePanel::start() {
+    // Aravis's device list is not safe to update while a camera opens: let a scan finish.
+    if (scan_.joinable())
+        scan_.join();
     const pipeline::PipelineSettings s = settingsFrom(loop_.settings());
     const QString spec = QString::fromStdString(s.source.spec);
     saveValues();
