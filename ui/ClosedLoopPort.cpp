@@ -96,9 +96,9 @@ void ClosedLoopPort::applyControllerSettings(const control::ControllerSettings& 
     post(pipeline::UpdateControllerSettings{settings});
 }
 
-void ClosedLoopPort::applyDetectorSettings(const vision::DetectorSettings& settings) {
-    settings_.tracking.detector = settings;
-    post(pipeline::UpdateDetectorSettings{settings});
+void ClosedLoopPort::applyTrackingSettings(const pipeline::TrackingSettings& settings) {
+    settings_.tracking = settings;
+    post(pipeline::UpdateTrackingSettings{settings});
 }
 
 Result<void> ClosedLoopPort::restart(const pipeline::PipelineSettings& settings) {

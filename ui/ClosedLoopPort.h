@@ -37,7 +37,7 @@ class ClosedLoopPort : public LoopPort {
     void stop() override;
     pipeline::PipelineSettings settings() const override;
     void applyControllerSettings(const control::ControllerSettings& settings) override;
-    void applyDetectorSettings(const vision::DetectorSettings& settings) override;
+    void applyTrackingSettings(const pipeline::TrackingSettings& settings) override;
     Result<void> restart(const pipeline::PipelineSettings& settings) override;
     RecordingTap* recordingTap() override { return tap_.get(); }
 

@@ -38,7 +38,8 @@ class LoopPort {
     virtual pipeline::PipelineSettings settings() const = 0;
     // Live changes the loop applies at its next frame.
     virtual void applyControllerSettings(const control::ControllerSettings& settings) = 0;
-    virtual void applyDetectorSettings(const vision::DetectorSettings& settings) = 0;
+    // The detector and the selected robot's search region (the Tracking panel).
+    virtual void applyTrackingSettings(const pipeline::TrackingSettings& settings) = 0;
     // New devices (another source or coil backend): stops the running loop (coils to zero),
     // opens the new devices and starts again. On error the loop stays stopped.
     virtual Result<void> restart(const pipeline::PipelineSettings& settings) = 0;

@@ -2,6 +2,7 @@
 
 #include <QAction>
 #include <QCloseEvent>
+#include <QDateTime>
 #include <QDockWidget>
 #include <QFileDialog>
 #include <QFormLayout>
@@ -27,6 +28,7 @@
 #include "SourcePanel.h"
 #include "TrackingPanel.h"
 #include "VideoView.h"
+#include "microsteer/pipeline/AnnotatedSnapshot.h"
 
 namespace microsteer::ui {
 namespace {
@@ -204,6 +206,22 @@ void MainWindow::buildActions() {
                                                           tr("JSON (*.json)"));
         if (!path.isEmpty())
             importSettingsFrom(path);
+    });
+
+    session_menu->addSeparator();
+    auto* snapshot_action = session_menu->addAction(tr("Save &snapshot…"));
+    snapshot_action->setShortcut(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_S));
+    snapshot_action->setToolTip(
+        tr("Save the frame on screen with its overlays as PNG, at the camera's resolution "
+           "(Ctrl+Shift+S)"));
+    addAction(snapshot_action);
+    connect(snapshot_action, &QAction::triggered, this, [this] {
+        const QString name = QDateTime::currentDateTime().toString(
+            QStringLiteral("'microsteer-snapshot-'yyyyMMdd-HHmmss'.png'"));
+        const QString path =
+            QFileDialog::getSaveFileName(this, tr("Save snapshot"), name, tr("PNG (*.png)"));
+        if (!path.isEmpty())
+            saveSnapshotTo(path);
     });
 
     QMenu* view_menu = menuBar()->addMenu(tr("&View"));
@@ -471,6 +489,27 @@ bool MainWindow::exportSettingsTo(const QString& path) {
     return true;
 }
 
+bool MainWindow::saveSnapshotTo(const QString& path) {
+    // What is on screen, not a newer frame the poll timer has not shown yet.
+    const std::shared_ptr<const pipeline::LoopSnapshot> snapshot =
+        shown_ ? shown_ : loop_.latestSnapshot();
+    const Result<void> saved =
+        snapshot
+            ? pipeline::saveAnnotatedSnapshotPng(*snapshot, path.toStdString(), view_->visibility())
+            : Result<void>(
+                  makeError(ErrorCategory::Fatal, "no frame to save yet: start a source first"));
+    if (!saved) {
+        session_error_ =
+            tr("Snapshot not saved: %1").arg(QString::fromStdString(saved.error().message));
+        showMessage(session_error_, true);
+        return false;
+    }
+    session_error_.clear();
+    showMessage({}, false);
+    statusBar()->showMessage(tr("Snapshot saved to %1").arg(path), 5000);
+    return true;
+}
+
 bool MainWindow::importSettingsFrom(const QString& path) {
     auto done = importSettings(loop_, path);
     if (!done) {
@@ -482,7 +521,7 @@ bool MainWindow::importSettingsFrom(const QString& path) {
     session_error_.clear();
     showMessage({}, false);
     control_->setSettings(done->settings.control);
-    tracking_->setSettings(done->settings.tracking.detector);
+    tracking_->setSettings(done->settings.tracking);
     source_->setSettings(done->settings);
     coils_->setSettings(done->settings.coils);
     statusBar()->showMessage(done->restarted ? tr("Settings imported; the loop restarted with "

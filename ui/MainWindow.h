@@ -55,6 +55,9 @@ class MainWindow : public QMainWindow {
     // Session > Export / Import without the file dialog; false (and the error strip) on error.
     bool exportSettingsTo(const QString& path);
     bool importSettingsFrom(const QString& path);
+    // Session > Save snapshot without the dialog: the frame on screen with the overlays that are
+    // switched on, at the camera's resolution, as PNG; false (and the error strip) on error.
+    bool saveSnapshotTo(const QString& path);
 
   signals:
     void closed();

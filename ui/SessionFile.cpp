@@ -45,7 +45,7 @@ Result<ImportOutcome> importSettings(LoopPort& loop, const QString& path) {
         outcome.restarted = true;
     } else {
         loop.applyControllerSettings(outcome.settings.control);
-        loop.applyDetectorSettings(outcome.settings.tracking.detector);
+        loop.applyTrackingSettings(outcome.settings.tracking);
     }
     return outcome;
 }

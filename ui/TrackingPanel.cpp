@@ -5,12 +5,18 @@
 #include <QDoubleSpinBox>
 #include <QFormLayout>
 
+#include <cmath>
+
 namespace microsteer::ui {
 namespace {
 
 // The detector's own defaults when the size range is unset: 0.4x and 2x the expected size.
 constexpr double kDefaultMinFraction = 0.4;
 constexpr double kDefaultMaxFraction = 2.0;
+// The loop's search region when unset, and the range the settings accept, in diameters.
+constexpr double kDefaultSearchDiameters = 4.0;
+constexpr double kMinSearchDiameters = 2.0;
+constexpr double kMaxSearchDiameters = 40.0;
 
 QDoubleSpinBox* umBox(QWidget* parent, const char* name, const QString& tip) {
     auto* box = new QDoubleSpinBox(parent);
@@ -27,7 +33,7 @@ QDoubleSpinBox* umBox(QWidget* parent, const char* name, const QString& tip) {
 }  // namespace
 
 TrackingPanel::TrackingPanel(LoopPort& loop, QWidget* parent)
-    : QWidget(parent), loop_(loop), base_(loop.settings().tracking.detector) {
+    : QWidget(parent), loop_(loop), base_(loop.settings().tracking) {
     auto* form = new QFormLayout(this);
 
     polarity_ = new QComboBox(this);
@@ -60,35 +66,53 @@ TrackingPanel::TrackingPanel(LoopPort& loop, QWidget* parent)
     form->addRow(tr("Min diameter"), min_diameter_um_);
     max_diameter_um_ = umBox(this, "maxDiameter", tr("Larger blobs are not robots"));
     form->addRow(tr("Max diameter"), max_diameter_um_);
+    search_region_um_ = umBox(this, "searchRegion",
+                              tr("Side of the square the selected robot is looked for in, round "
+                                 "where it should be (drawn faintly on the view). Larger follows "
+                                 "faster or jerkier motion; smaller is cheaper and less easily "
+                                 "confused by neighbours"));
+    form->addRow(tr("Search region"), search_region_um_);
 
     setSettings(base_);
 
     connect(polarity_, &QComboBox::currentIndexChanged, this, &TrackingPanel::apply);
     connect(auto_threshold_, &QCheckBox::toggled, this, &TrackingPanel::apply);
-    for (QDoubleSpinBox* d : {threshold_, min_diameter_um_, max_diameter_um_})
+    for (QDoubleSpinBox* d : {threshold_, min_diameter_um_, max_diameter_um_, search_region_um_})
         connect(d, &QDoubleSpinBox::valueChanged, this, &TrackingPanel::apply);
 }
 
-void TrackingPanel::setSettings(const vision::DetectorSettings& s) {
+void TrackingPanel::setSettings(const pipeline::TrackingSettings& tracking) {
     updating_ = true;
-    base_ = s;
+    base_ = tracking;
+    const vision::DetectorSettings& s = tracking.detector;
     polarity_->setCurrentIndex(polarity_->findData(static_cast<int>(s.polarity)));
     auto_threshold_->setChecked(!s.threshold.has_value());
     threshold_->setValue(s.threshold.value_or(10.0));
     threshold_->setEnabled(s.threshold.has_value());
     min_diameter_um_->setValue(s.min_diameter_um.value_or(kDefaultMinFraction * s.diameter_um));
     max_diameter_um_->setValue(s.max_diameter_um.value_or(kDefaultMaxFraction * s.diameter_um));
+    search_region_um_->setRange(kMinSearchDiameters * s.diameter_um,
+                                kMaxSearchDiameters * s.diameter_um);
+    search_region_um_->setValue(
+        tracking.roi_size_um.value_or(kDefaultSearchDiameters * s.diameter_um));
     updating_ = false;
 }
 
-vision::DetectorSettings TrackingPanel::settings() const {
-    vision::DetectorSettings s = base_;
+pipeline::TrackingSettings TrackingPanel::settings() const {
+    pipeline::TrackingSettings tracking = base_;
+    vision::DetectorSettings& s = tracking.detector;
     s.polarity = static_cast<vision::Polarity>(polarity_->currentData().toInt());
     s.threshold =
         auto_threshold_->isChecked() ? std::nullopt : std::optional<double>(threshold_->value());
     s.min_diameter_um = min_diameter_um_->value();
     s.max_diameter_um = max_diameter_um_->value();
-    return s;
+    // Left at the default, the region stays unset and keeps following the robot's diameter.
+    const double region_um = search_region_um_->value();
+    const double default_um = kDefaultSearchDiameters * s.diameter_um;
+    const bool is_default = std::abs(region_um - default_um) < 0.05;
+    tracking.roi_size_um =
+        is_default && !base_.roi_size_um ? std::nullopt : std::optional<double>(region_um);
+    return tracking;
 }
 
 void TrackingPanel::apply() {
@@ -96,7 +120,7 @@ void TrackingPanel::apply() {
     if (updating_)
         return;
     base_ = settings();
-    loop_.applyDetectorSettings(base_);
+    loop_.applyTrackingSettings(base_);
 }
 
 }  // namespace microsteer::ui

@@ -1,12 +1,13 @@
 #pragma once
-// The Tracking dock: what the blob detector looks for (polarity, threshold, accepted size).
-// Every edit is sent to the loop at once as a whole DetectorSettings; the fields the panel
-// does not show keep the values the loop has.
+// The Tracking dock: what the blob detector looks for (polarity, threshold, accepted size) and
+// how large a region the selected robot is searched in (drawn round it on the view). Every
+// edit is sent to the loop at once as a whole TrackingSettings; the fields the panel does not
+// show keep the values the loop has.
 
 #include <QWidget>
 
 #include "LoopPort.h"
-#include "microsteer/vision/DetectorSettings.h"
+#include "microsteer/pipeline/PipelineSettings.h"
 
 class QCheckBox;
 class QComboBox;
@@ -20,15 +21,15 @@ class TrackingPanel : public QWidget {
     explicit TrackingPanel(LoopPort& loop, QWidget* parent = nullptr);
 
     // Shows these settings without sending them back to the loop (after an import).
-    void setSettings(const vision::DetectorSettings& settings);
+    void setSettings(const pipeline::TrackingSettings& settings);
     // The settings as the widgets show them.
-    vision::DetectorSettings settings() const;
+    pipeline::TrackingSettings settings() const;
 
   private:
     void apply();
 
     LoopPort& loop_;
-    vision::DetectorSettings base_;
+    pipeline::TrackingSettings base_;
     bool updating_{false};
 
     QComboBox* polarity_{nullptr};
@@ -36,6 +37,7 @@ class TrackingPanel : public QWidget {
     QDoubleSpinBox* threshold_{nullptr};
     QDoubleSpinBox* min_diameter_um_{nullptr};
     QDoubleSpinBox* max_diameter_um_{nullptr};
+    QDoubleSpinBox* search_region_um_{nullptr};
 };
 
 }  // namespace microsteer::ui

@@ -14,12 +14,11 @@
 #include "Commands.h"
 #include "SessionOptions.h"
 #include "SignalWatch.h"
+#include "microsteer/pipeline/AnnotatedSnapshot.h"
 #include "microsteer/pipeline/ClosedLoop.h"
 #include "microsteer/pipeline/Devices.h"
 #include "microsteer/pipeline/LockstepRunner.h"
 #include "microsteer/pipeline/SnapshotRecorder.h"
-#include "microsteer/record/OverlayPainterCv.h"
-#include "microsteer/record/Snapshot.h"
 
 namespace microsteer::cli {
 
@@ -41,13 +40,9 @@ struct RunPlan {
 // The last processed frame with its overlays, at the camera's resolution, as PNG.
 Result<void> saveAnnotatedSnapshot(const pipeline::LoopSnapshot& snapshot,
                                    const std::string& path) {
-    if (!snapshot.frame)
-        return makeError(ErrorCategory::Fatal, "--snapshot: no frame was processed");
-    OverlayScene scene;
-    pipeline::buildOverlayScene(snapshot, pipeline::OverlayStyle{}, scene);
-    cv::Mat annotated;
-    record::OverlayPainterCv{}.render(snapshot.frame->image, scene, annotated);
-    return record::saveSnapshotPng(annotated, path);
+    if (Result<void> saved = pipeline::saveAnnotatedSnapshotPng(snapshot, path); !saved)
+        return makeError(saved.error().category, "--snapshot: " + saved.error().message);
+    return {};
 }
 
 // Starts the recorder the plan asks for (or none). Errors name the folder.

@@ -1,6 +1,7 @@
 # pipeline: the capture and loop threads, the lockstep runner, configuration, device
 # selection and the trial harness. All of the core parts + std::thread; never Qt.
 add_library(microsteer_pipeline STATIC
+  AnnotatedSnapshot.cpp
   ClosedLoop.cpp
   Devices.cpp
   FieldCommanderFactory.cpp

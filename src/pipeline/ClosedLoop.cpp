@@ -83,7 +83,7 @@ class ClosedLoop::Impl {
     void captureLoop() {
         // One step below the loop thread: a frame reaches the slot promptly, and the loop
         // thread still preempts the capture thread (the simulator renders on it).
-        if (settings_.loop.realtime_priority) {
+        if (realTimePriorityWanted()) {
             const ThreadPriorityReport r = requestRealtimePriorityForThisThread(
                 settings_.loop.loop_priority - 1, "capture thread");
             capture_priority_ = r.realtime ? CapturePriority::Realtime : CapturePriority::Normal;
@@ -103,13 +103,16 @@ class ClosedLoop::Impl {
     }
 
     void steerLoop() {
-        scheduling_ =
-            settings_.loop.realtime_priority
-                ? requestRealtimePriorityForThisThread(settings_.loop.loop_priority, "loop thread")
-                      .text
-                : std::string(
-                      "loop thread: normal priority (real-time priority off in "
-                      "the settings)");
+        if (realTimePriorityWanted())
+            scheduling_ =
+                requestRealtimePriorityForThisThread(settings_.loop.loop_priority, "loop thread")
+                    .text;
+        else if (!settings_.loop.realtime_priority)
+            scheduling_ = "loop thread: normal priority (real-time priority off in the settings)";
+        else
+            scheduling_ =
+                "loop thread: normal priority (the source delivers as fast as it is read, not at "
+                "its own rate)";
         std::vector<LoopCommand> pending;
         while (!stopping_) {
             LatestFrameSlot::Taken taken =
@@ -138,6 +141,12 @@ class ClosedLoop::Impl {
             core_.observe(*taken.frame);
             publishSnapshot(taken.frame);
         }
+    }
+
+    // Only with a source that sets the pace: a free-running one would keep real-time threads
+    // busy on both cores and starve everything else.
+    bool realTimePriorityWanted() const {
+        return settings_.loop.realtime_priority && devices_.source_sets_the_pace;
     }
 
     void publishSnapshot(const FramePtr& frame, bool notify_observer = true) {

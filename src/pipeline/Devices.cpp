@@ -77,6 +77,7 @@ Result<Devices> openDevices(const PipelineSettings& settings) {
             devices.world = rig.world;
             if (sim_camera) {
                 devices.image_to_lab = settings.simulation.imageToLab();
+                devices.source_sets_the_pace = settings.simulation.realtime;
                 devices.camera = std::move(rig.camera);
             }
             simulated_coils = std::move(rig.coils);
@@ -90,6 +91,8 @@ Result<Devices> openDevices(const PipelineSettings& settings) {
         if (!with_camera)
             return with_camera.error();
         devices = std::move(with_camera.value());
+        const std::string& spec = settings.source.spec;
+        devices.source_sets_the_pace = spec.starts_with("opencv:") || spec.starts_with("genicam:");
     }
     if (sim_coils) {
         devices.coils = std::move(simulated_coils);

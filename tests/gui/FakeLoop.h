@@ -37,8 +37,8 @@ class FakeLoop : public LoopPort {
     void applyControllerSettings(const control::ControllerSettings& s) override {
         session.control = s;
     }
-    void applyDetectorSettings(const vision::DetectorSettings& s) override {
-        session.tracking.detector = s;
+    void applyTrackingSettings(const pipeline::TrackingSettings& s) override {
+        session.tracking = s;
     }
     Result<void> restart(const pipeline::PipelineSettings& s) override {
         // Like the real port: the new settings are the session's even when opening fails.

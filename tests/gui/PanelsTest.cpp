@@ -1,6 +1,7 @@
 // The Control and Tracking docks on a fake loop: each edit reaches the loop's settings, the
 // fields the panels do not show are kept, the docks' Arm button arms, and Session export /
-// import round-trips the settings (errors name the key in the error strip).
+// import round-trips the settings (errors name the key in the error strip), and Session > Save
+// snapshot writes the frame at the camera's resolution.
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDockWidget>
@@ -121,6 +122,39 @@ class PanelsTest : public QObject {
         QCOMPARE(loop_->session.tracking.detector.min_diameter_um.value_or(-1.0), 2.0);
         QCOMPARE(loop_->session.tracking.detector.max_diameter_um.value_or(-1.0), 8.0);
         QCOMPARE(loop_->session.tracking.detector.max_eccentricity, 0.45);
+    }
+
+    void searchRegionReachesTheLoopAndStaysUnsetAtItsDefault() {
+        auto* region = window_->trackingPanel()->findChild<QDoubleSpinBox*>("searchRegion");
+        QVERIFY(region);
+        const double diameter_um = loop_->session.tracking.detector.diameter_um;
+        // Shown at the loop's default (four diameters) while the setting is unset.
+        QCOMPARE(region->value(), std::round(40.0 * diameter_um) / 10.0);
+        auto* polarity = window_->trackingPanel()->findChild<QComboBox*>("polarity");
+        polarity->setCurrentIndex(polarity->findData(static_cast<int>(vision::Polarity::Bright)));
+        QVERIFY(!loop_->session.tracking.roi_size_um.has_value());  // untouched: still unset
+        region->setValue(30.0);
+        QCOMPARE(loop_->session.tracking.roi_size_um.value_or(-1.0), 30.0);
+        // The range is what the settings accept: 2 to 40 diameters.
+        region->setValue(1.0);
+        QCOMPARE(region->value(), std::round(20.0 * diameter_um) / 10.0);
+    }
+
+    void aSnapshotIsSavedAtTheCameraResolution() {
+        QTemporaryDir dir;
+        const QString file = dir.filePath("snap.png");
+        window_->refresh();
+        QVERIFY(window_->saveSnapshotTo(file));
+        const QImage saved(file);
+        QVERIFY(!saved.isNull());
+        QCOMPARE(saved.width(), loop_->snapshot->frame->image.cols);
+        QCOMPARE(saved.height(), loop_->snapshot->frame->image.rows);
+        // A folder that does not exist: no file, and the error strip names the path.
+        const QString bad = dir.filePath("no/such/folder/snap.png");
+        QVERIFY(!window_->saveSnapshotTo(bad));
+        auto* banner = window_->findChild<QLabel*>("banner");
+        QVERIFY(banner);
+        QVERIFY2(banner->text().contains("no/such/folder"), qPrintable(banner->text()));
     }
 
     void setSettingsDoesNotEchoToTheLoop() {

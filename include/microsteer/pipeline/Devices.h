@@ -23,6 +23,11 @@ struct Devices {
     std::shared_ptr<sim::World> world;
     // How the camera's pixels map to the lab frame.
     ImageToLab image_to_lab{1.0, 1};
+    // Frames arrive at the source's own rate (a live camera, the simulator in real time), so the
+    // loop's threads sleep between frames and may run at real-time priority. A file, an image
+    // sequence or the free-running simulator deliver as fast as they are read: real-time
+    // threads would then hold both cores and starve the GUI.
+    bool source_sets_the_pace{false};
 };
 
 // Opens the camera and the coils the settings name. Errors name the device and what to do.

@@ -93,8 +93,11 @@ TEST(ClosedLoopOnTheSimulatedWorld, TheThreadedLoopSteersInRealTimeAndStopsAtZer
     EXPECT_TRUE(s->telemetry.field_on) << toString(s->telemetry.field_off_reason);
     EXPECT_TRUE(s->simulation);
     EXPECT_GT(observed.load(), 0);
-    // Real-time priority is asked for by default; granted or not, the snapshot says which.
-    EXPECT_EQ(s->scheduling.rfind("loop thread: ", 0), 0u) << s->scheduling;
+    // The real-time simulator sets the pace, so real-time priority is asked for; granted or
+    // refused, the snapshot says which.
+    EXPECT_TRUE(s->scheduling.starts_with("loop thread: real-time priority (SCHED_FIFO 20)") ||
+                s->scheduling.find("refused") != std::string::npos)
+        << s->scheduling;
     loop.stop();
     EXPECT_FALSE(loop.running());
     // After stop the world sees zero current: let its lag settle and look at the field.
@@ -123,6 +126,28 @@ TEST(ClosedLoopOnTheSimulatedWorld, WithRealtimePriorityOffTheThreadsKeepNormalS
     ASSERT_TRUE(s);
     EXPECT_EQ(s->scheduling,
               "loop thread: normal priority (real-time priority off in the settings)");
+}
+
+TEST(ClosedLoopOnTheSimulatedWorld, AFreeRunningSourceKeepsNormalPriority) {
+    // Frames as fast as they can be rendered: real-time threads would hold both cores.
+    PipelineSettings settings = quietWorld(16);
+    settings.simulation.realtime = false;
+    Result<Devices> devices = openDevices(settings);
+    ASSERT_TRUE(devices.ok());
+    EXPECT_FALSE(devices->source_sets_the_pace);
+    ClosedLoop loop(std::move(devices.value()), settings);
+    loop.start();
+    const SteadyTime give_up = SteadyClock::now() + std::chrono::seconds(10);
+    std::shared_ptr<const LoopSnapshot> s;
+    while (SteadyClock::now() < give_up && !(s && s->statistics.frames_processed >= 3)) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+        s = loop.latestSnapshot();
+    }
+    loop.stop();
+    ASSERT_TRUE(s);
+    EXPECT_NE(s->scheduling.find("normal priority (the source delivers as fast as it is read"),
+              std::string::npos)
+        << s->scheduling;
 }
 
 TEST(ClosedLoopOnTheSimulatedWorld, EmergencyStopFromAnotherThreadZeroesTheField) {
