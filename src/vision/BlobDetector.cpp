@@ -47,19 +47,20 @@ int selectFromHistogram(const std::array<int, 256>& h, int k) {
 // Integer sums of a box of 2·rad+1 along a row with replicated borders: a running sum. The
 // interior is split into four segments whose running sums are independent, so the additions
 // of the four chains overlap instead of waiting on each other.
-void boxRow(const int* in, int w, int rad, int* out) {
+template <class Acc>
+void boxRow(const Acc* in, int w, int rad, Acc* out) {
     const auto direct = [&](int x) {
-        int s = 0;
+        Acc s = 0;
         for (int i = x - rad; i <= x + rad; ++i)
-            s += in[std::clamp(i, 0, w - 1)];
+            s = static_cast<Acc>(s + in[std::clamp(i, 0, w - 1)]);
         return s;
     };
     const int lo = std::min(w, rad + 1);
     const int hi = std::max(lo, w - rad);
-    int s = direct(0);
+    Acc s = direct(0);
     out[0] = s;
     for (int x = 1; x < lo; ++x) {
-        s += in[std::min(x + rad, w - 1)] - in[0];
+        s = static_cast<Acc>(s + in[std::min(x + rad, w - 1)] - in[0]);
         out[x] = s;
     }
     const int len = (hi - lo) / 4;
@@ -68,15 +69,15 @@ void boxRow(const int* in, int w, int rad, int* out) {
         const int x1 = lo + len;
         const int x2 = lo + 2 * len;
         const int x3 = lo + 3 * len;
-        int s0 = out[x0 - 1];
-        int s1 = direct(x1 - 1);
-        int s2 = direct(x2 - 1);
-        int s3 = direct(x3 - 1);
+        Acc s0 = out[x0 - 1];
+        Acc s1 = direct(x1 - 1);
+        Acc s2 = direct(x2 - 1);
+        Acc s3 = direct(x3 - 1);
         for (int i = 0; i < len; ++i) {
-            s0 += in[x0 + i + rad] - in[x0 + i - rad - 1];
-            s1 += in[x1 + i + rad] - in[x1 + i - rad - 1];
-            s2 += in[x2 + i + rad] - in[x2 + i - rad - 1];
-            s3 += in[x3 + i + rad] - in[x3 + i - rad - 1];
+            s0 = static_cast<Acc>(s0 + in[x0 + i + rad] - in[x0 + i - rad - 1]);
+            s1 = static_cast<Acc>(s1 + in[x1 + i + rad] - in[x1 + i - rad - 1]);
+            s2 = static_cast<Acc>(s2 + in[x2 + i + rad] - in[x2 + i - rad - 1]);
+            s3 = static_cast<Acc>(s3 + in[x3 + i + rad] - in[x3 + i - rad - 1]);
             out[x0 + i] = s0;
             out[x1 + i] = s1;
             out[x2 + i] = s2;
@@ -85,11 +86,11 @@ void boxRow(const int* in, int w, int rad, int* out) {
         s = s3;
     }
     for (int x = lo + 4 * len; x < hi; ++x) {
-        s += in[x + rad] - in[x - rad - 1];
+        s = static_cast<Acc>(s + in[x + rad] - in[x - rad - 1]);
         out[x] = s;
     }
     for (int x = hi; x < w; ++x) {
-        s += in[w - 1] - in[std::max(x - rad - 1, 0)];
+        s = static_cast<Acc>(s + in[w - 1] - in[std::max(x - rad - 1, 0)]);
         out[x] = s;
     }
 }
@@ -448,11 +449,26 @@ void BlobDetector::smoothedSignalT() {
 
 template <class T>
 void BlobDetector::bandPassT() {
+    // 8-bit frames with a box of up to 15 px: every sum fits 16 bits (box ≤ 15²·255, Gaussian
+    // ≤ 256·255), twice as many lanes per vector instruction as 32-bit sums.
+    const int k = oddAtLeast1(diameter_px_);
+    if constexpr (sizeof(T) == 1) {
+        if (k * k * 255 <= 65535) {
+            bandPassImpl<T>(narrow_sums_);
+            return;
+        }
+    }
+    bandPassImpl<T>(block_sums_);
+}
+
+template <class T, class Acc>
+void BlobDetector::bandPassImpl(std::vector<Acc>& buffer) {
     // Crocker–Grier band pass at full resolution: noise removed by a Gaussian of 1 px (the
     // binomial 1-4-6-4-1, whose variance is exactly 1), the local background by a box of one
-    // diameter, both integer running sums. The tile background is not subtracted first: both
-    // kernels are symmetric and sum to one, so they pass a (bi)linear background unchanged
-    // and it cancels in the difference.
+    // diameter, both integer running sums (unsigned 16-bit sums wrap, but every true value
+    // fits, so the modular result is exact). The tile background is not subtracted first:
+    // both kernels are symmetric and sum to one, so they pass a (bi)linear background
+    // unchanged and it cancels in the difference.
     const int w = plane_.cols;
     const int h = plane_.rows;
     map_cols_ = w;
@@ -464,46 +480,44 @@ void BlobDetector::bandPassT() {
     const float sign = static_cast<float>(polarity_sign_);
     const float g_scale = sign / 256.0f;
     const float b_scale = sign / static_cast<float>(k * k);
-    col_sums_.assign(static_cast<std::size_t>(w), 0);  // box, vertical running sum
-    col_sums2_.resize(static_cast<std::size_t>(w));    // Gaussian, vertical
-    block_sums_.resize(static_cast<std::size_t>(2 * w));
-    int* box_row = block_sums_.data();
-    int* gauss_row = block_sums_.data() + w;
+    // Five rows: box column sums, Gaussian column sums, box row, Gaussian row, padded row.
+    buffer.resize(static_cast<std::size_t>(5 * w + 4));
+    Acc* cb = buffer.data();
+    Acc* cg = cb + w;
+    Acc* box_row = cg + w;
+    Acc* gauss_row = box_row + w;
+    Acc* eg = gauss_row + w;
+    std::fill(cb, cb + w, Acc{0});
     const auto row = [&](int y) { return plane_.ptr<T>(std::clamp(y, 0, h - 1)); };
-    int* cb = col_sums_.data();
-    int* cg = col_sums2_.data();
     for (int j = -rad; j <= rad; ++j) {
         const T* r = row(j);
         for (int x = 0; x < w; ++x)
-            cb[x] += r[x];
+            cb[x] = static_cast<Acc>(cb[x] + r[x]);
     }
-    ext_.resize(static_cast<std::size_t>(w) + 4);
-    int* eg = ext_.data();
     for (int y = 0; y < h; ++y) {
         if (y > 0) {
             const T* add = row(y + rad);
             const T* sub = row(y - rad - 1);
             for (int x = 0; x < w; ++x)
-                cb[x] += static_cast<int>(add[x]) - static_cast<int>(sub[x]);
+                cb[x] = static_cast<Acc>(cb[x] + add[x] - sub[x]);
         }
         const T* r0 = row(y - 2);
         const T* r1 = row(y - 1);
         const T* r2 = row(y);
         const T* r3 = row(y + 1);
         const T* r4 = row(y + 2);
-        for (int x = 0; x < w; ++x) {
-            cg[x] = static_cast<int>(r0[x]) + static_cast<int>(r4[x]) +
-                    4 * (static_cast<int>(r1[x]) + static_cast<int>(r3[x])) +
-                    6 * static_cast<int>(r2[x]);
-        }
+        for (int x = 0; x < w; ++x)
+            cg[x] = static_cast<Acc>(r0[x] + r4[x] + 4 * (r1[x] + r3[x]) + 6 * r2[x]);
         boxRow(cb, w, rad, box_row);
         eg[0] = cg[0];
         eg[1] = cg[0];
         std::copy(cg, cg + w, eg + 2);
         eg[w + 2] = cg[w - 1];
         eg[w + 3] = cg[w - 1];
-        for (int x = 0; x < w; ++x)
-            gauss_row[x] = eg[x] + eg[x + 4] + 4 * (eg[x + 1] + eg[x + 3]) + 6 * eg[x + 2];
+        for (int x = 0; x < w; ++x) {
+            gauss_row[x] =
+                static_cast<Acc>(eg[x] + eg[x + 4] + 4 * (eg[x + 1] + eg[x + 3]) + 6 * eg[x + 2]);
+        }
         float* out = map_.data() + static_cast<std::size_t>(y) * w;
         for (int x = 0; x < w; ++x) {
             out[x] = static_cast<float>(gauss_row[x]) * g_scale -

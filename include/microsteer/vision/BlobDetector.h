@@ -60,6 +60,8 @@ class BlobDetector {
     void smoothedSignalT();
     template <class T>
     void bandPassT();
+    template <class T, class Acc>
+    void bandPassImpl(std::vector<Acc>& buffer);
     void flagRow(int y);
     void findCandidates();
     void confirmPeaks(int last_row);
@@ -98,10 +100,10 @@ class BlobDetector {
     int map_cols_{0};
     int map_rows_{0};
     std::vector<int> block_sums_;
+    std::vector<unsigned short> narrow_sums_;  // the band pass's 16-bit sums (8-bit frames)
     std::vector<int> col_sums_;
     std::vector<int> col_sums2_;
     std::vector<float> bg_row_;
-    std::vector<int> ext_;  // a row padded for the 5-tap Gaussian
     std::vector<int> bg_x0_;
     std::vector<float> bg_ax_;
     std::vector<float> samples_;
