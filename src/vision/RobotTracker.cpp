@@ -73,14 +73,24 @@ void RobotTracker::startAt(PixelVec position_px, const Detection* detection) {
 }
 
 void RobotTracker::rememberOccluders(PixelVec expected_px, double radius_px) {
-    // Whatever is near the expected position at the moment the robot vanished is not the robot.
+    // Whatever is near the expected position at the moment the robot vanished is not the
+    // robot. Only objects of the robot's size could be taken for it later; the others are
+    // rejected by the size check anyway, and the robot itself may be among them (blurred or
+    // merged, which is why it was not matched): it must stay re-acquirable.
     occluder_count_ = 0;
     for (const Detection& d : scratch_) {
         if (occluder_count_ == kMaxOccluders)
             break;
-        if ((d.position_px - expected_px).squaredNorm() <= radius_px * radius_px)
+        if ((d.position_px - expected_px).squaredNorm() <= radius_px * radius_px &&
+            sizeMatches(d)) {
             occluders_px_[occluder_count_++] = d.position_px;
+        }
     }
+}
+
+bool RobotTracker::sizeMatches(const Detection& d) const {
+    return size_px_ <= 0.0 ||
+           std::abs(d.size_px - size_px_) <= settings_.max_size_change * size_px_;
 }
 
 void RobotTracker::followOccluders(double radius_px) {
@@ -148,10 +158,8 @@ TrackUpdate RobotTracker::update(const cv::Mat& image, double time_s) {
                     continue;
                 if (lost_ && isOccluder(d.position_px, 0.25 * d_px))
                     continue;
-                if (size_px_ > 0.0 &&
-                    std::abs(d.size_px - size_px_) > settings_.max_size_change * size_px_) {
+                if (!sizeMatches(d))
                     continue;
-                }
                 best_d2 = d2;
                 found = &d;
             }

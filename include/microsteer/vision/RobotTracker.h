@@ -75,6 +75,8 @@ class RobotTracker {
     void rememberOccluders(PixelVec expected_px, double radius_px);
     void followOccluders(double radius_px);
     bool isOccluder(PixelVec p_px, double radius_px) const;
+    // Within max_size_change of the robot's running size (always, before it is known).
+    bool sizeMatches(const Detection& d) const;
 
     // At most this many objects near the lost robot are remembered (a crowd beyond that is
     // rare within two diameters, and a fixed array keeps the update allocation-free).
