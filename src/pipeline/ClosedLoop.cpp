@@ -26,7 +26,11 @@ class ClosedLoop::Impl {
         : devices_(std::move(devices))
         , settings_(std::move(settings))
         , core_(*devices_.coils, makeFieldCommander(settings_.coils).value(), devices_.image_to_lab,
-                settings_) {}
+                settings_)
+        // Once, here: a GenICam camera's description reads registers, which on a GigE camera
+        // are network round trips, far too slow for every frame on the loop thread.
+        , source_description_(devices_.camera->describe())
+        , coil_description_(devices_.coils->describe()) {}
 
     ~Impl() { stop(); }
 
@@ -157,8 +161,8 @@ class ClosedLoop::Impl {
         else if (auto previous = latestSnapshot())
             snapshot->frame = previous->frame;
         snapshot->simulation = devices_.camera->isSimulation();
-        snapshot->source_description = devices_.camera->describe();
-        snapshot->coil_description = devices_.coils->describe();
+        snapshot->source_description = source_description_;
+        snapshot->coil_description = coil_description_;
         snapshot->scheduling = scheduling_;
         if (capture_priority_ == CapturePriority::Normal)
             snapshot->scheduling += "; capture thread: normal priority";
@@ -209,6 +213,8 @@ class ClosedLoop::Impl {
     std::shared_ptr<const LoopSnapshot> snapshot_;
     std::function<void(const std::shared_ptr<const LoopSnapshot>&)> observer_;
 
+    const std::string source_description_;
+    const std::string coil_description_;
     std::string end_message_;
     std::string scheduling_;  // the loop thread's own; it alone touches it
     enum class CapturePriority { NotYetKnown, Realtime, Normal };
