@@ -31,6 +31,8 @@ add_library(microsteer_ui STATIC
   RecordControl.h
   RecordingTap.cpp
   RecordingTap.h
+  LastSession.cpp
+  LastSession.h
   SessionFile.cpp
   SessionFile.h
   SnapshotScene.cpp

@@ -22,6 +22,7 @@
 #include "CoilsPanel.h"
 #include "ControlPanel.h"
 #include "CurrentBars.h"
+#include "LastSession.h"
 #include "PlotsPanel.h"
 #include "RecordControl.h"
 #include "SessionFile.h"
@@ -578,6 +579,7 @@ void MainWindow::saveLayout() {
     QSettings settings;
     settings.setValue("window/geometry", saveGeometry());
     settings.setValue("window/state", saveState());
+    rememberSession(loop_.settings());
 }
 
 void MainWindow::closeEvent(QCloseEvent* event) {

@@ -11,6 +11,7 @@
 
 #include "AppOptions.h"
 #include "AppSession.h"
+#include "LastSession.h"
 #include "TerminationSignals.h"
 #include "Theme.h"
 #include "microsteer/pipeline/SettingsJson.h"
@@ -32,7 +33,20 @@ int main(int argc, char** argv) {
         return 0;
     }
 
+    // Before the QApplication, so QSettings finds the remembered session and a bad --config is
+    // reported even where no display could be opened.
+    QApplication::setOrganizationName("microsteer");
+    QApplication::setApplicationName("microsteer");
+
+    // An explicit --config wins; otherwise the app starts where the last session left off.
     pipeline::PipelineSettings settings;
+    if (!options.config) {
+        ui::RecalledSession last = ui::recallSession();
+        if (last.settings)
+            settings = *last.settings;
+        else if (!last.problem.empty())
+            std::cerr << "microsteer: " << last.problem << "\n";
+    }
     if (options.config) {
         Result<pipeline::PipelineSettings> loaded = pipeline::settingsFromJsonFile(*options.config);
         if (!loaded) {
@@ -50,8 +64,6 @@ int main(int argc, char** argv) {
     settings.simulation.realtime = true;
 
     QApplication app(argc, argv);
-    QApplication::setOrganizationName("microsteer");
-    QApplication::setApplicationName("microsteer");
     ui::applyInstrumentTheme(app);
     // Quitting the event loop runs the normal shutdown below (coils to zero, threads joined).
     ui::TerminationSignalWatcher termination_watcher(
