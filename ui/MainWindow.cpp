@@ -407,6 +407,12 @@ void MainWindow::showSnapshot(const std::shared_ptr<const pipeline::LoopSnapshot
                             .arg(s.statistics.fps, 0, 'f', 1)
                             .arg(s.statistics.latency_ms_median, 0, 'f', 1)
                             .arg(s.statistics.frames_dropped));
+    // Latency p99 and how the loop's threads are scheduled (real-time or not, and why).
+    fps_label_->setToolTip(tr("Loop latency, frame available → coil command: median %1 ms, "
+                              "p99 %2 ms\n%3")
+                               .arg(s.statistics.latency_ms_median, 0, 'f', 2)
+                               .arg(s.statistics.latency_ms_p99, 0, 'f', 2)
+                               .arg(QString::fromStdString(s.scheduling)));
     source_label_->setText(QString::fromStdString(s.source_description));
     const TelemetrySample& t = s.telemetry;
     state_label_->setText(t.armed ? (t.field_on ? tr("ARMED · field on") : tr("ARMED · field off"))

@@ -6,6 +6,7 @@
 #include <QDir>
 #include <QFile>
 #include <QMouseEvent>
+#include <QSettings>
 #include <QStandardPaths>
 #include <QtTest>
 
@@ -107,6 +108,8 @@ class ClosedLoopWindowTest : public QObject {
   private slots:
     void initTestCase() {
         QStandardPaths::setTestModeEnabled(true);
+        // The default layout, whatever an earlier run of a GUI test left in the test settings.
+        QSettings().clear();
         // Let Qt start whatever threads it starts for a shown window, then count them.
         test::FakeLoop fake;
         fake.snapshot = test::makeSnapshot({{10, 10}});

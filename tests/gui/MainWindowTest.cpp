@@ -1,6 +1,7 @@
 // The window on a fake loop: frames are shown, gestures become the right loop commands at
 // any zoom and pan, Space stops from anywhere, overlays land where the scene says.
 #include <QAction>
+#include <QLabel>
 #include <QMouseEvent>
 #include <QStandardPaths>
 #include <QtTest>
@@ -179,6 +180,18 @@ class MainWindowTest : public QObject {
         auto* badge = window_->findChild<QWidget*>("badge");
         QVERIFY(badge != nullptr);
         QTRY_VERIFY(badge->isVisible());
+    }
+
+    void theLatencyLabelSaysHowTheLoopIsScheduled() {
+        auto snapshot = std::make_shared<pipeline::LoopSnapshot>(*loop_->snapshot);
+        snapshot->scheduling = "loop thread: real-time priority (SCHED_FIFO 20)";
+        snapshot->statistics.latency_ms_p99 = 0.42;
+        loop_->snapshot = snapshot;
+        window_->refresh();
+        auto* label = window_->findChild<QLabel*>("fpsLabel");
+        QVERIFY(label);
+        QVERIFY2(label->toolTip().contains("SCHED_FIFO 20"), qPrintable(label->toolTip()));
+        QVERIFY2(label->toolTip().contains("p99 0.42 ms"), qPrintable(label->toolTip()));
     }
 
   private:
