@@ -19,6 +19,8 @@
 #include <climits>
 #include <utility>
 
+#include "microsteer/camera/VideoDeviceInfo.h"
+
 namespace microsteer::ui {
 namespace {
 
@@ -208,9 +210,44 @@ void SourcePanel::buildSimulatedPage(QStackedWidget* pages) {
 
 void SourcePanel::buildCameraPage(QStackedWidget* pages) {
     QFormLayout* form = pageForm(pages);
+    camera_list_ = new QComboBox(this);
+    camera_list_->setObjectName("cameraDevices");
+    camera_list_->setToolTip(
+        tr("The video capture devices this computer has (V4L2); choosing "
+           "one sets the index"));
+    auto* camera_refresh = new QPushButton(tr("Refresh"), this);
+    camera_refresh->setObjectName("cameraRefresh");
+    camera_refresh->setToolTip(tr("List the video capture devices again"));
+    auto* list_row = new QWidget(this);
+    auto* list_layout = new QHBoxLayout(list_row);
+    list_layout->setContentsMargins(0, 0, 0, 0);
+    list_layout->addWidget(camera_list_, 1);
+    list_layout->addWidget(camera_refresh);
+    form->addRow(tr("Device"), list_row);
     camera_index_ =
         intBox(this, "cameraIndex", 0, 63, tr("OpenCV camera index (0 = /dev/video0 on Linux)"));
     form->addRow(tr("Camera index"), camera_index_);
+    connect(camera_refresh, &QPushButton::clicked, this, &SourcePanel::refreshVideoDevices);
+    connect(camera_list_, &QComboBox::activated, this, [this](int row) {
+        const QVariant index = camera_list_->itemData(row);
+        if (index.isValid())
+            camera_index_->setValue(index.toInt());
+    });
+    refreshVideoDevices();
+}
+
+void SourcePanel::refreshVideoDevices() {
+    camera_list_->clear();
+    const std::vector<VideoDeviceInfo> devices = listVideoDevices();
+    if (devices.empty())
+        camera_list_->addItem(tr("none found"));
+    for (const VideoDeviceInfo& d : devices) {
+        camera_list_->addItem(
+            QStringLiteral("%1: %2 (%3)")
+                .arg(d.index)
+                .arg(QString::fromStdString(d.name), QString::fromStdString(d.device_path)),
+            d.index);
+    }
 }
 
 void SourcePanel::buildGenicamPage(QStackedWidget* pages) {

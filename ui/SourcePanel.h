@@ -45,6 +45,8 @@ class SourcePanel : public QWidget {
     void stop();
     // Lists the GenICam cameras again (in the background: GigE discovery takes a second).
     void refreshDevices();
+    // Lists the V4L2 video devices again (instant: read from sysfs).
+    void refreshVideoDevices();
     // What the running source says about itself (for a camera: the values it took).
     void showSourceDescription(const std::string& description);
     // A line under the buttons: the loop's state (e.g. why it is stopped at start-up).
@@ -92,6 +94,7 @@ class SourcePanel : public QWidget {
     QDoubleSpinBox* noise_scale_{nullptr};
     QSpinBox* seed_{nullptr};
     // Cameras and files
+    QComboBox* camera_list_{nullptr};
     QSpinBox* camera_index_{nullptr};
     QComboBox* genicam_device_{nullptr};
     QPushButton* refresh_{nullptr};

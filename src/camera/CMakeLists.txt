@@ -11,6 +11,7 @@ add_library(microsteer_camera STATIC
   GenicamPixelFormat.cpp
   GenicamSource.cpp
   ListGenicamCameras.cpp
+  ListVideoDevices.cpp
   OpenCameraSource.cpp
 )
 target_link_libraries(microsteer_camera PUBLIC microsteer_core opencv_core opencv_videoio opencv_imgcodecs opencv_imgproc PkgConfig::ARAVIS Threads::Threads)

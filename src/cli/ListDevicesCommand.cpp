@@ -1,5 +1,5 @@
 // microsteer-cli list-devices: what could be opened here as coils (serial ports, USB devices)
-// and, once the camera module adds it, as cameras. Never fails for want of hardware: a machine
+// and as cameras (V4L2 video devices, GenICam cameras). Never fails for want of hardware: a machine
 // without a USB bus says so.
 
 #include <cstdio>
@@ -9,6 +9,7 @@
 #include "ArgParser.h"
 #include "Commands.h"
 #include "microsteer/camera/GenicamDeviceInfo.h"
+#include "microsteer/camera/VideoDeviceInfo.h"
 #include "microsteer/coils/DeviceListing.h"
 
 namespace microsteer::cli {
@@ -75,17 +76,27 @@ void printGenicamCameras(std::ostream& out, bool include_fake) {
     }
 }
 
+void printVideoDevices(std::ostream& out) {
+    out << "Video capture devices (open with --source opencv:N; webcams, UVC cameras):\n";
+    const auto devices = listVideoDevices();
+    if (devices.empty())
+        out << "  none\n";
+    for (const auto& d : devices)
+        out << "  opencv:" << d.index << "  " << d.device_path << "  \"" << d.name << "\"\n";
+}
+
 }  // namespace
 
 int listDevicesCommand(const CommandArgs& args, std::ostream& out, std::ostream& /*err*/) {
     ArgParser parser("list-devices",
                      "list serial ports and USB devices (VID:PID, strings) usable as coils, "
-                     "and GenICam cameras");
+                     "V4L2 video devices and GenICam cameras");
     parser.flag("with-fake-camera", "also list Aravis's simulated GenICam camera");
     if (!parser.parse(args, out))
         return 0;
     printSerialPorts(out);
     printUsbDevices(out);
+    printVideoDevices(out);
     printGenicamCameras(out, parser.has("with-fake-camera"));
     return 0;
 }

@@ -19,6 +19,7 @@
 #include "MainWindow.h"
 #include "SourceChoice.h"
 #include "SourcePanel.h"
+#include "microsteer/camera/VideoDeviceInfo.h"
 
 using namespace microsteer;
 using namespace microsteer::ui;
@@ -145,6 +146,24 @@ class DevicePanelsTest : public QObject {
         QCOMPARE(loop_->restarts.back().source.spec, std::string("opencv:3"));
         QCOMPARE(loop_->restarts.back().source.um_per_px, 1.25);
         QCOMPARE(loop_->restarts.back().simulation.um_per_px, sim_scale);
+    }
+
+    void theCameraPageListsTheVideoDevicesTheKernelHas() {
+        auto* list = window_->sourcePanel()->findChild<QComboBox*>("cameraDevices");
+        QVERIFY(list);
+        const std::vector<VideoDeviceInfo> devices = listVideoDevices();
+        if (devices.empty()) {
+            // One line saying so, which sets nothing.
+            QCOMPARE(list->count(), 1);
+            QVERIFY(!list->itemData(0).isValid());
+            return;
+        }
+        QCOMPARE(list->count(), static_cast<int>(devices.size()));
+        const int last = list->count() - 1;
+        list->setCurrentIndex(last);
+        emit list->activated(last);
+        QCOMPARE(window_->sourcePanel()->findChild<QSpinBox*>("cameraIndex")->value(),
+                 devices.back().index);
     }
 
     void stopStopsTheLoop() {

@@ -6,6 +6,7 @@ microsteer_add_gtest(microsteer_camera_tests
     FileSourcesTest.cpp
     OpenCameraSourceTest.cpp
     GenicamSourceTest.cpp
+    ListVideoDevicesTest.cpp
   LIBS microsteer_camera
   LABELS unit
   TIMEOUT 60)
