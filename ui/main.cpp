@@ -60,8 +60,10 @@ int main(int argc, char** argv) {
         settings.source.spec = *options.source;
     if (options.coils)
         settings.coils.spec = *options.coils;
-    // On screen the simulated microscope runs at its frame rate, like a camera.
+    // On screen the simulated microscope runs at its frame rate, like a camera, and a recording
+    // plays at the rate it was filmed.
     settings.simulation.realtime = true;
+    settings.source.play_at_frame_rate = true;
 
     QApplication app(argc, argv);
     ui::applyInstrumentTheme(app);

@@ -337,7 +337,8 @@ int runCommand(const CommandArgs& args, std::ostream& out, std::ostream& err) {
         .option("path", "FILE.csv", "follow this path: one x_um,y_um per line (image axes)")
         .option("controller", "MODE", "paper | adaptive")
         .flag("arm", "arm the coils (without it the field stays off)")
-        .flag("realtime", "pace a simulated microscope at its frame rate on separate threads")
+        .flag("realtime",
+              "pace a simulated microscope or a recording at its frame rate on separate threads")
         .option("write-frames", "FILE.avi", "write every frame, unannotated, as Motion-JPEG AVI")
         .option("record", "FOLDER",
                 "record the annotated video, telemetry CSV, tracks CSV and a JSON sidecar there")
@@ -414,6 +415,8 @@ int runCommand(const CommandArgs& args, std::ostream& out, std::ostream& err) {
     const bool recorded_material = spec == "sim" || spec.rfind("file:", 0) == 0 ||
                                    spec.rfind("images:", 0) == 0 || spec.rfind("replay:", 0) == 0;
     settings.simulation.realtime = plan.realtime;
+    if (plan.realtime)
+        settings.source.play_at_frame_rate = true;
 
     // Before any device starts a thread (the amplifier driver has one), so every thread
     // inherits the blocked SIGINT/SIGTERM and only the run loop sees them.

@@ -8,6 +8,7 @@ add_library(microsteer_pipeline STATIC
   LockstepRunner.cpp
   LoopCore.cpp
   OverlayBuilder.cpp
+  PacedFrameSource.cpp
   SettingsJson.cpp
   SnapshotRecorder.cpp
   TrialHarness.cpp

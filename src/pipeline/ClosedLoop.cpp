@@ -169,9 +169,14 @@ class ClosedLoop::Impl {
         snapshot->statistics.frames_dropped = slot_.dropped() + devices_.camera->droppedFrames();
         if (!end_message_.empty())
             snapshot->message = end_message_;
-        ++frames_processed_;
+        // The end-of-stream and the after-stop snapshots carry no new frame: not counted.
+        if (frame) {
+            ++frames_processed_;
+            updateFps(*snapshot);
+        } else {
+            snapshot->statistics.fps = fps_;
+        }
         snapshot->statistics.frames_processed = frames_processed_;
-        updateFps(*snapshot);
         std::shared_ptr<const LoopSnapshot> published = std::move(snapshot);
         {
             std::lock_guard lock(snapshot_mutex_);

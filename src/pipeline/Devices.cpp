@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "PacedFrameSource.h"
 #include "PrimedFrameSource.h"
 #include "WorldMirroringCoils.h"
 #include "microsteer/camera/OpenCameraSource.h"
@@ -92,7 +93,10 @@ Result<Devices> openDevices(const PipelineSettings& settings) {
             return with_camera.error();
         devices = std::move(with_camera.value());
         const std::string& spec = settings.source.spec;
-        devices.source_sets_the_pace = spec.starts_with("opencv:") || spec.starts_with("genicam:");
+        const bool live = spec.starts_with("opencv:") || spec.starts_with("genicam:");
+        if (!live && settings.source.play_at_frame_rate)
+            devices.camera = std::make_unique<PacedFrameSource>(std::move(devices.camera));
+        devices.source_sets_the_pace = live || settings.source.play_at_frame_rate;
     }
     if (sim_coils) {
         devices.coils = std::move(simulated_coils);

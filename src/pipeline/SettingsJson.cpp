@@ -215,6 +215,7 @@ void sourceFields(V& v, S& s) {
     v("spec", s.spec);
     v("um_per_px", s.um_per_px);
     v("fps", s.fps);
+    v("play_at_frame_rate", s.play_at_frame_rate);
     // null: leave the camera's own value.
     v("genicam_exposure_us", s.genicam.exposure_us);
     v("genicam_gain_dB", s.genicam.gain_dB);

@@ -20,6 +20,9 @@ struct SourceSettings {
     double um_per_px{0.345};
     // Frames per second for image sequences (timestamps), 0 = the source's own.
     double fps{0.0};
+    // Recorded sources (file:, images:, replay:) handed to the loop at the rate they were
+    // filmed rather than as fast as they can be read (the desktop app sets this).
+    bool play_at_frame_rate{false};
     // Exposure, gain, frame rate and ROI for a genicam: source (unset = the camera's own).
     GenicamSettings genicam{};
 };

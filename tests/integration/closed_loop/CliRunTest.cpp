@@ -108,6 +108,23 @@ TEST(CliRun, TheRealTimeLoopLogsEveryFrameItProcessed) {
     std::filesystem::remove_all(folder);
 }
 
+TEST(CliRun, WithRealtimeARecordingPlaysAtItsFrameRateAndEveryFrameIsCounted) {
+    const auto video = std::filesystem::temp_directory_path() / "microsteer_cli_paced.avi";
+    std::filesystem::remove(video);
+    ASSERT_EQ(runCli("run --frames 15 --write-frames " + video.string()).status, 0);
+    const Outcome o = runCli("run --realtime --source file:" + video.string());
+    EXPECT_EQ(o.status, 0) << o.output;
+    EXPECT_NE(o.output.find("played at its frame rate"), std::string::npos) << o.output;
+    // Exactly the file's frames: the end-of-stream snapshot is not a frame.
+    EXPECT_NE(o.output.find("frames: 15\n"), std::string::npos) << o.output;
+    // Paced at the file's 30 fps: a busy machine can only make it slower; unpaced it runs at
+    // hundreds of frames per second.
+    const auto at = o.output.find("achieved fps: ");
+    ASSERT_NE(at, std::string::npos) << o.output;
+    EXPECT_LT(std::stod(o.output.substr(at + 14)), 36.0) << o.output;
+    std::filesystem::remove(video);
+}
+
 TEST(CliRun, ARawRecordingReplaysAsASource) {
     const auto folder = std::filesystem::temp_directory_path() / "microsteer_cli_replay";
     std::filesystem::remove_all(folder);

@@ -4,6 +4,7 @@ microsteer_add_gtest(microsteer_pipeline_tests
     LatestFrameSlotTest.cpp
     LoopCoreSafetyTest.cpp
     LoopCoreSearchRegionTest.cpp
+    PacedFrameSourceTest.cpp
     SettingsJsonTest.cpp
   LIBS microsteer_pipeline
   LABELS unit)

@@ -20,6 +20,7 @@ TEST(SettingsJson, RoundTripsEveryChangedValue) {
     s.coils.spec = "tty:/dev/ttyACM0";
     s.coils.limits.max_abs_A[3] = 1.25;
     s.tracking.roi_size_um = 30.0;
+    s.source.play_at_frame_rate = true;
     s.loop.realtime_priority = false;
     s.loop.loop_priority = 42;
 
@@ -39,6 +40,7 @@ TEST(SettingsJson, RoundTripsEveryChangedValue) {
     EXPECT_EQ(back->control.end_of_path, control::EndOfPath::Stop);
     EXPECT_EQ(back->coils.spec, "tty:/dev/ttyACM0");
     EXPECT_EQ(back->coils.limits.max_abs_A[3], 1.25);
+    EXPECT_TRUE(back->source.play_at_frame_rate);
     ASSERT_TRUE(back->tracking.roi_size_um);
     EXPECT_EQ(*back->tracking.roi_size_um, 30.0);
     EXPECT_FALSE(back->loop.realtime_priority);
