@@ -19,6 +19,22 @@ PipelineSettings quietWorld(std::uint64_t seed) {
     return s;
 }
 
+// Runs the threaded loop until it has processed three frames (bounded), stops it, and returns
+// the last snapshot (nullptr if none came).
+std::shared_ptr<const LoopSnapshot> snapshotAfterThreeFrames(Devices devices,
+                                                             const PipelineSettings& settings) {
+    ClosedLoop loop(std::move(devices), settings);
+    loop.start();
+    const SteadyTime give_up = SteadyClock::now() + std::chrono::seconds(10);
+    std::shared_ptr<const LoopSnapshot> s;
+    while (SteadyClock::now() < give_up && !(s && s->statistics.frames_processed >= 3)) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+        s = loop.latestSnapshot();
+    }
+    loop.stop();
+    return s;
+}
+
 TEST(ClosedLoopOnTheSimulatedWorld, TheSelectedRobotReachesAClickedTarget) {
     const PipelineSettings settings = quietWorld(11);
     Result<Devices> devices = openDevices(settings);
@@ -114,15 +130,8 @@ TEST(ClosedLoopOnTheSimulatedWorld, WithRealtimePriorityOffTheThreadsKeepNormalS
     settings.loop.realtime_priority = false;
     Result<Devices> devices = openDevices(settings);
     ASSERT_TRUE(devices.ok());
-    ClosedLoop loop(std::move(devices.value()), settings);
-    loop.start();
-    const SteadyTime give_up = SteadyClock::now() + std::chrono::seconds(10);
-    std::shared_ptr<const LoopSnapshot> s;
-    while (SteadyClock::now() < give_up && !(s && s->statistics.frames_processed >= 3)) {
-        std::this_thread::sleep_for(std::chrono::milliseconds(10));
-        s = loop.latestSnapshot();
-    }
-    loop.stop();
+    const std::shared_ptr<const LoopSnapshot> s =
+        snapshotAfterThreeFrames(std::move(devices.value()), settings);
     ASSERT_TRUE(s);
     EXPECT_EQ(s->scheduling,
               "loop thread: normal priority (real-time priority off in the settings)");
@@ -135,15 +144,8 @@ TEST(ClosedLoopOnTheSimulatedWorld, AFreeRunningSourceKeepsNormalPriority) {
     Result<Devices> devices = openDevices(settings);
     ASSERT_TRUE(devices.ok());
     EXPECT_FALSE(devices->source_sets_the_pace);
-    ClosedLoop loop(std::move(devices.value()), settings);
-    loop.start();
-    const SteadyTime give_up = SteadyClock::now() + std::chrono::seconds(10);
-    std::shared_ptr<const LoopSnapshot> s;
-    while (SteadyClock::now() < give_up && !(s && s->statistics.frames_processed >= 3)) {
-        std::this_thread::sleep_for(std::chrono::milliseconds(10));
-        s = loop.latestSnapshot();
-    }
-    loop.stop();
+    const std::shared_ptr<const LoopSnapshot> s =
+        snapshotAfterThreeFrames(std::move(devices.value()), settings);
     ASSERT_TRUE(s);
     EXPECT_NE(s->scheduling.find("normal priority (the source delivers as fast as it is read"),
               std::string::npos)

@@ -20,3 +20,4 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   # inlines it and reports a mismatch that does not exist.
   target_compile_options(microsteer_control_alloc_tests PRIVATE -Wno-mismatched-new-delete)
 endif()
+target_include_directories(microsteer_control_alloc_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)

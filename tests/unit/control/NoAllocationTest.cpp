@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/CountingOperatorNew.h"
+
 #include <atomic>
 #include <cstdlib>
 #include <new>
@@ -11,24 +13,6 @@
 
 #include "ClosedLoopTrial.h"
 #include "microsteer/control/SteeringController.h"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t n) {
-    g_allocations.fetch_add(1, std::memory_order_relaxed);
-    if (void* p = std::malloc(n == 0 ? 1 : n)) {
-        return p;
-    }
-    throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept {
-    std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-    std::free(p);
-}
 
 namespace microsteer::control {
 namespace {
@@ -50,11 +34,11 @@ long allocationsDuringUpdates(ControllerSettings s, Goal goal, bool with_obstacl
         in.robot_position_um = robot.measured();
         in.robot_valid = (k % 200) != 199;  // an occasional lost frame
         in.obstacles_um = obstacles;
-        const long before = g_allocations.load();
+        const long before = test::allocationsSoFar();
         const ControlOutput out = c.update(in);
         // The first frames plan and fill the buffers (reserved in setGoal/constructor).
         if (k >= 5) {
-            during += g_allocations.load() - before;
+            during += test::allocationsSoFar() - before;
         }
         robot.advance(1.0 / 30.0, out.field_mT, out.field_on);
     }
@@ -79,9 +63,9 @@ TEST(NoAllocation, PaperPathNodeByNode) {
 
 TEST(NoAllocation, CounterSeesAllocations) {
     // Guards the guard: the counter must notice a real allocation.
-    const long before = g_allocations.load();
+    const long before = test::allocationsSoFar();
     auto v = std::make_unique<std::vector<int>>(100);
-    EXPECT_GT(g_allocations.load(), before);
+    EXPECT_GT(test::allocationsSoFar(), before);
     EXPECT_EQ(v->size(), 100u);
 }
 

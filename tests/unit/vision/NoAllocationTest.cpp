@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/CountingOperatorNew.h"
+
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -22,24 +24,6 @@
 #include "microsteer/sim/SimulationSettings.h"
 #include "microsteer/vision/BlobDetector.h"
 #include "microsteer/vision/RobotTracker.h"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t n) {
-    g_allocations.fetch_add(1, std::memory_order_relaxed);
-    if (void* p = std::malloc(n == 0 ? 1 : n)) {
-        return p;
-    }
-    throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept {
-    std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-    std::free(p);
-}
 
 namespace microsteer::vision {
 namespace {
@@ -89,10 +73,10 @@ long allocationsDuringRoiTracking(bool colour, int& tracking) {
         renderer.render(truth, grey);
         if (colour)
             cv::cvtColor(grey, bgr, cv::COLOR_GRAY2BGR);
-        const long before = g_allocations.load();
+        const long before = test::allocationsSoFar();
         const TrackUpdate u = tracker.update(colour ? bgr : grey, t);
         if (f >= kWarmUpFrames) {
-            during += g_allocations.load() - before;
+            during += test::allocationsSoFar() - before;
             tracking +=
                 (u.status == TrackStatus::Tracking && (u.position_px - robot).norm() < 1.0) ? 1 : 0;
         }
@@ -141,9 +125,9 @@ long allocationsDuringFullFrameDetection(Refinement refinement, std::size_t& det
     detections = 0;
     for (int k = 0; k < kCountedFrames; ++k) {
         const cv::Mat& m = frames[static_cast<std::size_t>(k) % frames.size()];
-        const long before = g_allocations.load();
+        const long before = test::allocationsSoFar();
         const bool ok = static_cast<bool>(detector.detect(m, dets));
-        during += g_allocations.load() - before;
+        during += test::allocationsSoFar() - before;
         EXPECT_TRUE(ok);
         detections += dets.size();
     }
@@ -165,13 +149,13 @@ TEST(NoAllocation, FullFrameDetectionMaskedCentroid) {
 
 TEST(NoAllocation, CounterSeesOpenCvAllocations) {
     // Guards the guard: the counter must notice a real allocation, a Mat's included.
-    long before = g_allocations.load();
+    long before = test::allocationsSoFar();
     auto v = std::make_unique<std::vector<int>>(100);
-    EXPECT_GT(g_allocations.load(), before);
+    EXPECT_GT(test::allocationsSoFar(), before);
     EXPECT_EQ(v->size(), 100u);
-    before = g_allocations.load();
+    before = test::allocationsSoFar();
     cv::Mat m(64, 64, CV_8UC1);
-    EXPECT_GT(g_allocations.load(), before);
+    EXPECT_GT(test::allocationsSoFar(), before);
     EXPECT_EQ(m.total(), 64u * 64u);
 }
 
