@@ -20,6 +20,8 @@
 #include <utility>
 
 #include "microsteer/camera/VideoDeviceInfo.h"
+#include "microsteer/pipeline/SettingsRanges.h"
+#include "microsteer/pipeline/SettingsTable.h"
 
 namespace microsteer::ui {
 namespace {
@@ -101,7 +103,9 @@ SourcePanel::SourcePanel(LoopPort& loop, QWidget* parent) : QWidget(parent), loo
                         "timestamps, or the rate requested from a GenICam camera"));
     fps_->setSpecialValueText(tr("source's own"));
     common->addRow(tr("Frame rate"), fps_);
-    um_per_px_ = doubleBox(this, "umPerPx", 0.001, 100.0, 0.01, 4, tr(" µm/px"),
+    // The settings check's own range (the box once offered 0.001, which Start then refused).
+    const pipeline::SettingRange scale = *pipeline::findSettingRange("source.um_per_px");
+    um_per_px_ = doubleBox(this, "umPerPx", scale.min, scale.max, 0.01, 4, tr(" µm/px"),
                            tr("Size of one image pixel in the sample: camera pixel pitch / "
                               "magnification (3.45 µm behind 10x = 0.345)"));
     common->addRow(tr("Scale"), um_per_px_);

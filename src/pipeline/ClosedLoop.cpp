@@ -22,13 +22,6 @@ namespace {
 // heartbeat: with no frame for this long it still runs the frame watchdog.
 constexpr std::chrono::milliseconds kHeartbeat{50};
 
-coils::FieldCommander commanderOrThrow(const CoilSettings& settings,
-                                       const coils::CoilDriver& coils) {
-    Result<coils::FieldCommander> commander = makeFieldCommander(settings, coils);
-    if (!commander)
-        throw std::invalid_argument("coil settings: " + commander.error().message);
-    return std::move(commander.value());
-}
 // How long stop() waits for the capture thread. A source's grab() should return within its
 // timeout, but a driver may not (a device that hangs in a read): stop() then leaves the thread
 // to finish on its own rather than hang the program with it.
@@ -56,7 +49,7 @@ class ClosedLoop::Impl {
     Impl(Devices devices, PipelineSettings settings)
         : devices_(std::move(devices))
         , settings_(std::move(settings))
-        , core_(*devices_.coils, commanderOrThrow(settings_.coils, *devices_.coils),
+        , core_(*devices_.coils, makeFieldCommanderOrThrow(settings_.coils, *devices_.coils),
                 devices_.image_to_lab, settings_, frameWatchdogFor(devices_))
         // Once, here: a GenICam camera's description reads registers, which on a GigE camera
         // are network round trips, far too slow for every frame on the loop thread.

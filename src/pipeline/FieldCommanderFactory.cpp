@@ -40,4 +40,12 @@ Result<coils::FieldCommander> makeFieldCommander(const CoilSettings& settings,
     return makeFor(settings, coils.acceptedCurrents());
 }
 
+coils::FieldCommander makeFieldCommanderOrThrow(const CoilSettings& settings,
+                                                const coils::CoilDriver& coils) {
+    Result<coils::FieldCommander> commander = makeFieldCommander(settings, coils);
+    if (!commander)
+        throw std::invalid_argument("coil settings: " + commander.error().message);
+    return std::move(commander.value());
+}
+
 }  // namespace microsteer::pipeline

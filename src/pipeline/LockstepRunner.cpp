@@ -9,14 +9,6 @@
 namespace microsteer::pipeline {
 
 namespace {
-coils::FieldCommander commanderOrThrow(const CoilSettings& settings,
-                                       const coils::CoilDriver& coils) {
-    Result<coils::FieldCommander> commander = makeFieldCommander(settings, coils);
-    if (!commander)
-        throw std::invalid_argument("coil settings: " + commander.error().message);
-    return std::move(commander.value());
-}
-
 // The longest single wait on the source: the frame watchdog and `interrupted` are looked at
 // between two.
 constexpr std::chrono::milliseconds kWaitSlice{50};
@@ -25,7 +17,7 @@ constexpr std::chrono::milliseconds kWaitSlice{50};
 LockstepRunner::LockstepRunner(Devices devices, PipelineSettings settings)
     : devices_(std::move(devices))
     , settings_(std::move(settings))
-    , core_(*devices_.coils, commanderOrThrow(settings_.coils, *devices_.coils),
+    , core_(*devices_.coils, makeFieldCommanderOrThrow(settings_.coils, *devices_.coils),
             devices_.image_to_lab, settings_, frameWatchdogFor(devices_)) {}
 
 LockstepRunner::~LockstepRunner() {

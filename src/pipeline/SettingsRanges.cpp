@@ -90,6 +90,28 @@ class RangeChecker {
     std::optional<std::string> error_;
 };
 
+// Finds the range of one setting by its "section.key" name.
+class RangeFinder {
+  public:
+    explicit RangeFinder(std::string_view wanted) : wanted_(wanted) {}
+    void section(std::string_view name) { section_ = name; }
+    template <class T>
+    void operator()(const char*, const T&) {}
+    template <class T>
+    void operator()(const char* key, const T&, const SettingRange& range) {
+        if (!found_ && wanted_.size() == section_.size() + 1 + std::string_view(key).size() &&
+            wanted_.substr(0, section_.size()) == section_ && wanted_[section_.size()] == '.' &&
+            wanted_.substr(section_.size() + 1) == key)
+            found_ = range;
+    }
+    const std::optional<SettingRange>& found() const { return found_; }
+
+  private:
+    std::string_view wanted_;
+    std::string_view section_;
+    std::optional<SettingRange> found_;
+};
+
 Error invalid(const std::string& message) {
     return makeError(ErrorCategory::InvalidArgument, message);
 }
@@ -264,6 +286,13 @@ Result<void> validateSettings(const PipelineSettings& settings) {
     if (Result<void> detection = checkDetection(settings); !detection)
         return detection;
     return checkControlAndDevices(settings);
+}
+
+std::optional<SettingRange> findSettingRange(std::string_view section_dot_key) {
+    const PipelineSettings defaults;
+    RangeFinder finder(section_dot_key);
+    visitSettings(finder, defaults);
+    return finder.found();
 }
 
 std::string settingsRangeTableMarkdown() {

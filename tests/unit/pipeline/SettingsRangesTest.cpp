@@ -158,6 +158,26 @@ TEST(SettingsRanges, AboveTheMaximumIsAnErrorNamingKeyValueAndRange) {
     }
 }
 
+// Widgets take their limits from findSettingRange: its range is the one the check enforces.
+TEST(SettingsRanges, TheLookedUpRangeIsTheRangeTheCheckEnforces) {
+    const std::optional<SettingRange> scale = findSettingRange("source.um_per_px");
+    ASSERT_TRUE(scale.has_value());
+    EXPECT_EQ(scale->unit, "um/px");
+    PipelineSettings settings;
+    settings.source.um_per_px = scale->min;
+    EXPECT_TRUE(validateSettings(settings).ok());
+    settings.source.um_per_px = scale->min * 0.5;
+    const Result<void> below = validateSettings(settings);
+    ASSERT_FALSE(below.ok());
+    EXPECT_NE(below.error().message.find("source.um_per_px"), std::string::npos);
+
+    EXPECT_FALSE(findSettingRange("source.spec").has_value()) << "text has no range";
+    EXPECT_FALSE(findSettingRange("source.um_per").has_value());
+    EXPECT_FALSE(findSettingRange("simulation").has_value());
+    EXPECT_FALSE(findSettingRange("").has_value());
+    ASSERT_TRUE(findSettingRange("simulation.um_per_px").has_value());
+}
+
 TEST(SettingsRanges, TheWrongTypeIsAnErrorNamingTheKey) {
     for (const Entry& e : everyRangedSetting()) {
         const std::string error = errorOf(e, "12");

@@ -19,4 +19,9 @@ Result<coils::FieldCommander> makeFieldCommander(const CoilSettings& settings);
 Result<coils::FieldCommander> makeFieldCommander(const CoilSettings& settings,
                                                  const coils::CoilDriver& coils);
 
+// The same, for a loop's constructor: a refused setting throws std::invalid_argument whose
+// text starts with "coil settings: ", which the CLI and the GUI show as it is.
+coils::FieldCommander makeFieldCommanderOrThrow(const CoilSettings& settings,
+                                                const coils::CoilDriver& coils);
+
 }  // namespace microsteer::pipeline

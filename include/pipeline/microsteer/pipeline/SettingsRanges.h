@@ -3,7 +3,9 @@
 // settings together, checked wherever settings enter: the settings file, the CLI's flags and
 // openDevices. docs/settings.md holds the same table (settingsRangeTableMarkdown()).
 
+#include <optional>
 #include <string>
+#include <string_view>
 
 #include "microsteer/core/Result.h"
 #include "microsteer/pipeline/PipelineSettings.h"
@@ -33,6 +35,11 @@ Result<void> checkSourceSpec(const std::string& spec);
 struct SettingRange;
 // "0.1 .. 10000 fps (or 0: the source's own)": how errors and the docs write a range.
 std::string rangeText(const SettingRange& range);
+
+// The range of one number setting, named "section.key" as in docs/settings.md; nullopt for
+// a name that is not a number setting. Widgets take their limits from here, so a box can
+// never offer a value that the settings check then refuses.
+std::optional<SettingRange> findSettingRange(std::string_view section_dot_key);
 
 // The Markdown table of every setting: key, type, range and unit, default.
 std::string settingsRangeTableMarkdown();
