@@ -5,6 +5,7 @@
 #include <QPainter>
 #include <QWheelEvent>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <utility>
@@ -222,6 +223,17 @@ void VideoView::clickSelect(QPointF widget_point) {
     }
 }
 
+PixelVec VideoView::toImageInside(QPointF widget_point) const {
+    const PixelVec at = transform_.toImage(widget_point);
+    const QSize size = imageSize();
+    if (size.isEmpty())
+        return at;
+    // A stroke that runs past the picture's edge follows the edge: the part drawn outside
+    // was meant as "to the edge", and a goal outside the image would be refused.
+    return PixelVec{std::clamp(at.x, 0.0, size.width() - 1.0),
+                    std::clamp(at.y, 0.0, size.height() - 1.0)};
+}
+
 void VideoView::mousePressEvent(QMouseEvent* event) {
     setFocus();
     const QPointF pos = event->position();
@@ -235,7 +247,7 @@ void VideoView::mousePressEvent(QMouseEvent* event) {
         right_down_ = true;
         drawing_ = false;
         right_press_point_ = pos;
-        drawing_px_.assign(1, transform_.toImage(pos));
+        drawing_px_.assign(1, toImageInside(pos));
     } else if (event->button() == Qt::MiddleButton) {
         panning_ = true;
         last_pan_point_ = pos;
@@ -259,7 +271,7 @@ void VideoView::mouseMoveEvent(QMouseEvent* event) {
         if (drawing_) {
             const QPointF last = transform_.toWidget(drawing_px_.back());
             if (std::hypot(pos.x() - last.x(), pos.y() - last.y()) >= kMinDrawStep_screen) {
-                drawing_px_.push_back(transform_.toImage(pos));
+                drawing_px_.push_back(toImageInside(pos));
                 update();
             }
         }
@@ -283,7 +295,7 @@ void VideoView::mouseReleaseEvent(QMouseEvent* event) {
         }
         emit userInteracted();
         if (drawing_) {
-            drawing_px_.push_back(transform_.toImage(event->position()));
+            drawing_px_.push_back(toImageInside(event->position()));
             std::vector<PixelVec> path = std::move(drawing_px_);
             drawing_ = false;
             drawing_px_.clear();
@@ -291,7 +303,7 @@ void VideoView::mouseReleaseEvent(QMouseEvent* event) {
             emit pathDrawn(std::move(path));
         } else {
             drawing_px_.clear();
-            emit targetRequested(transform_.toImage(event->position()));
+            emit targetRequested(toImageInside(event->position()));
         }
     }
 }

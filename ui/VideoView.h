@@ -79,6 +79,8 @@ class VideoView : public QWidget {
 
   private:
     QSize imageSize() const;
+    // The image pixel under a widget point, moved onto the image when it lies outside.
+    PixelVec toImageInside(QPointF widget_point) const;
     void clickSelect(QPointF widget_point);
     void paintHint(QPainter& painter);
     void paintDrawing(QPainter& painter);

@@ -149,6 +149,31 @@ class MainWindowTest : public QObject {
         QVERIFY(!loop_->target.has_value());
     }
 
+    // Zoomed out, a stroke that runs past the picture's right edge follows the edge: every
+    // node lies in the image, and the last one on its last column.
+    void aPathDrawnPastTheEdgeFollowsTheEdge() {
+        sendWheel(view(), QPointF(view()->width() / 2.0, view()->height() / 2.0), -600);
+        const auto widgetAt = [&](double x, double y) {
+            return view()->transform().toWidget(PixelVec{x, y});
+        };
+        QVERIFY2(view()->rect().contains(widgetAt(760, 300).toPoint()),
+                 "zoomed out, the view must show room beyond the image's right edge");
+        loop_->path.clear();
+        sendMouse(view(), QEvent::MouseButtonPress, widgetAt(400, 300), Qt::RightButton,
+                  Qt::RightButton);
+        for (int i = 1; i <= 18; ++i)
+            sendMouse(view(), QEvent::MouseMove, widgetAt(400 + 20 * i, 300), Qt::NoButton,
+                      Qt::RightButton);
+        sendMouse(view(), QEvent::MouseButtonRelease, widgetAt(760, 300), Qt::RightButton,
+                  Qt::NoButton);
+        QVERIFY(loop_->path.size() > 3);
+        // 640 columns at 0.5 um/px: the last column is lab x 319.5 um.
+        for (const LabVec_um& p : loop_->path)
+            QVERIFY2(p.x <= 319.5 + 1e-9, qPrintable(QString::number(p.x)));
+        QVERIFY(std::abs(loop_->path.back().x - 319.5) < 1e-9);
+        QVERIFY(std::abs(loop_->path.front().x - 200.0) < 1.0);
+    }
+
     void deleteClearsTheGoal() {
         view()->setFocus();
         QTest::keyClick(view(), Qt::Key_Delete);
