@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <string>
 
 #include "microsteer/coils/CoilDriver.h"
@@ -25,10 +26,55 @@ constexpr std::uint32_t bit(coils::CoilFault f) {
     return static_cast<std::uint32_t>(f);
 }
 
+// The portable peer spells the protocol's numbers out itself (the firmware cannot include the
+// wire codecs); these are the ones that must agree with them.
+static_assert(portable::kV1MaxPayload == v1::kMaxPayload);
+static_assert(portable::kV1MaxFrameSize == v1::kMaxFrameSize);
+static_assert(portable::kCoils == kCoilCount);
+static_assert(portable::kFaultOvercurrent == bit(coils::CoilFault::Overcurrent));
+static_assert(portable::kFaultWatchdogExpired == bit(coils::CoilFault::WatchdogExpired));
+
+// The largest whole milliampere m with m / 1000 <= max_A + 1e-9: the integer form of the
+// limit check this class made in amperes before the peer became portable.
+std::int32_t limitMilliamps(double max_A) {
+    constexpr std::int32_t kTop = std::numeric_limits<std::int32_t>::max();
+    if (std::isnan(max_A) || max_A >= kTop / 1000.0)
+        return kTop;  // NaN compared false: nothing was ever above it
+    if (max_A < 0.0)
+        return -1;  // every command is above a negative limit, zero included
+    const double allowed_A = max_A + 1e-9;
+    auto m = static_cast<std::int32_t>(std::floor(allowed_A * 1000.0));
+    while (static_cast<double>(m) / 1000.0 > allowed_A)
+        --m;
+    while (m < kTop && static_cast<double>(m + 1) / 1000.0 <= allowed_A)
+        ++m;
+    return m;
+}
+
+portable::V1PeerConfig peerConfig(const AmplifierConfig& c) {
+    portable::V1PeerConfig p{};
+    const std::string name = c.firmware_name.substr(0, 16);
+    std::copy(name.begin(), name.end(), p.firmware_name);
+    p.version_major = c.version_major;
+    p.version_minor = c.version_minor;
+    p.version_patch = c.version_patch;
+    for (std::size_t i = 0; i < kCoilCount; ++i) {
+        p.limit_mA[i] = limitMilliamps(c.max_current_A[i]);
+        p.hello_max_current_mA[i] =
+            c.hello_max_current_mA.value_or(v1::toMilliampsTowardZero(c.max_current_A[i]));
+    }
+    p.watchdog_us = c.watchdog.count();
+    p.slew_A_per_s = c.slew_A_per_s;
+    return p;
+}
+
 }  // namespace
 
 AmplifierCore::AmplifierCore(AmplifierConfig config)
-    : config_(std::move(config)), rng_(config_.seed), temperature_C_(config_.ambient_C) {}
+    : config_(std::move(config))
+    , peer_(peerConfig(config_), peer_io_)
+    , rng_(config_.seed)
+    , temperature_C_(config_.ambient_C) {}
 
 void AmplifierCore::injectOvercurrentAt(Micros at, std::size_t channel) {
     overcurrent_at_ = at;
@@ -45,7 +91,7 @@ void AmplifierCore::setDropEvery(std::uint32_t n) {
 }
 
 std::uint64_t AmplifierCore::rxErrors() const {
-    return config_.protocol == AmplifierProtocol::V1 ? v1_decoder_.stats().errors()
+    return config_.protocol == AmplifierProtocol::V1 ? v1_parser_.stats().errors()
                                                      : st_decoder_.stats().errors();
 }
 
@@ -78,8 +124,15 @@ bool AmplifierCore::withinLimits(const CoilCurrents_A& a) const {
     return true;
 }
 
+CoilCurrents_A AmplifierCore::output_A() const {
+    CoilCurrents_A out{};
+    for (std::size_t i = 0; i < kCoilCount; ++i)
+        out[i] = peer_.output_A(i);
+    return out;
+}
+
 CoilCurrents_A AmplifierCore::measured_A() {
-    CoilCurrents_A m = output_A_;
+    CoilCurrents_A m = output_A();
     for (std::size_t i = 0; i < kCoilCount; ++i) {
         m[i] += config_.noise_sigma_A * noise_(rng_);
         if (open_coil_at_ && now_ >= *open_coil_at_ && i == open_coil_channel_) {
@@ -91,21 +144,11 @@ CoilCurrents_A AmplifierCore::measured_A() {
     return m;
 }
 
-void AmplifierCore::zeroAll() {
-    setpoint_A_ = {};
-    output_A_ = {};
-}
-
 void AmplifierCore::receive(std::span<const std::uint8_t> bytes, Micros now) {
     now_ = now;
     if (config_.protocol == AmplifierProtocol::V1) {
-        std::vector<v1::Frame> frames;
-        v1_decoder_.feed(bytes, frames);
-        for (const v1::Frame& f : frames) {
-            if (dropThisOne())
-                continue;
-            handleV1(f, now);
-        }
+        for (const std::uint8_t b : bytes)
+            v1_parser_.push(b, frame_gate_);
     } else {
         std::vector<st::Packet> packets;
         st_decoder_.feed(bytes, packets);
@@ -117,121 +160,57 @@ void AmplifierCore::receive(std::span<const std::uint8_t> bytes, Micros now) {
     }
 }
 
-void AmplifierCore::reply(std::uint16_t seq, v1::MessageType type,
-                          std::span<const std::uint8_t> p) {
-    v1::appendFrame(output_, seq, type, p);
+void AmplifierCore::FrameGate::onFrame(const portable::V1Frame& frame) {
+    if (core_.dropThisOne())
+        return;
+    core_.peer_.handle(frame, core_.now_.count());
 }
 
-void AmplifierCore::ack(const v1::Frame& f) {
-    reply(f.sequence, v1::MessageType::Ack, v1::encodeAck({f.sequence, f.type}));
+void AmplifierCore::PeerIo::write(const std::uint8_t* bytes, std::size_t count) {
+    core_.output_.insert(core_.output_.end(), bytes, bytes + count);
 }
 
-void AmplifierCore::nack(const v1::Frame& f, v1::NackReason reason) {
-    reply(f.sequence, v1::MessageType::Nack, v1::encodeNack({f.sequence, f.type, reason}));
+void AmplifierCore::PeerIo::measure(std::int32_t measured_mA[portable::kCoils],
+                                    std::int16_t& temperature_cC) {
+    const CoilCurrents_A m = core_.measured_A();
+    for (std::size_t i = 0; i < kCoilCount; ++i)
+        measured_mA[i] = v1::toNearestMilliamps(m[i]);
+    temperature_cC = static_cast<std::int16_t>(std::lround(core_.temperature_C_ * 100.0));
 }
 
-void AmplifierCore::handleV1(const v1::Frame& f, Micros now) {
-    last_valid_ = now;
-    auto needsEmpty = [&] {
-        if (f.payload.empty())
-            return true;
-        nack(f, v1::NackReason::BadLength);
-        return false;
-    };
-    switch (f.type) {
-        case v1::MessageType::Hello: {
-            if (!needsEmpty())
-                return;
-            v1::HelloInfo info;
-            info.firmware_name = config_.firmware_name.substr(0, 16);
-            info.version_major = config_.version_major;
-            info.version_minor = config_.version_minor;
-            info.version_patch = config_.version_patch;
-            info.coil_count = static_cast<std::uint8_t>(kCoilCount);
-            for (std::size_t i = 0; i < kCoilCount; ++i) {
-                info.max_current_mA[i] = config_.hello_max_current_mA.value_or(
-                    v1::toMilliampsTowardZero(config_.max_current_A[i]));
-            }
-            info.watchdog_ms = static_cast<std::uint16_t>(
-                std::chrono::duration_cast<std::chrono::milliseconds>(config_.watchdog).count());
-            reply(f.sequence, v1::MessageType::HelloReply, v1::encodeHelloInfo(info));
-            log(now, AmplifierEventKind::Connected, "connected: HELLO from the host");
-            connected_ = true;
+void AmplifierCore::PeerIo::onEvent(portable::PeerEvent event, std::int64_t at_us,
+                                    std::int64_t value) {
+    const Micros at{at_us};
+    switch (event) {
+        case portable::PeerEvent::Connected:
+            core_.log(at, AmplifierEventKind::Connected, "connected: HELLO from the host");
+            core_.connected_ = true;
             return;
-        }
-        case v1::MessageType::Arm:
-            if (!needsEmpty())
-                return;
-            if (!armed_) {
-                if (faults_ != 0) {
-                    log(now, AmplifierEventKind::Armed,
-                        "armed (latched faults " + coils::formatFaultFlags(faults_) + " cleared)");
-                } else {
-                    log(now, AmplifierEventKind::Armed, "armed");
-                }
-            }
-            faults_ = 0;
-            armed_ = true;
-            ack(f);
+        case portable::PeerEvent::Armed:
+            core_.log(at, AmplifierEventKind::Armed,
+                      value != 0 ? "armed (latched faults " +
+                                       coils::formatFaultFlags(static_cast<std::uint32_t>(value)) +
+                                       " cleared)"
+                                 : std::string("armed"));
             return;
-        case v1::MessageType::Disarm:
-            if (!needsEmpty())
-                return;
-            zeroAll();
-            if (armed_)
-                log(now, AmplifierEventKind::Disarmed, "disarmed: every coil zeroed");
-            armed_ = false;
-            ack(f);
+        case portable::PeerEvent::Disarmed:
+            core_.log(at, AmplifierEventKind::Disarmed, "disarmed: every coil zeroed");
             return;
-        case v1::MessageType::Heartbeat:
-            if (!needsEmpty())
-                return;
-            ack(f);
+        case portable::PeerEvent::WatchdogZeroed:
+            core_.log(at, AmplifierEventKind::WatchdogZeroed,
+                      "watchdog zeroed every coil: no valid frame for " + ms(Micros{value}) +
+                          " (silent_us=" + std::to_string(value) + ")");
             return;
-        case v1::MessageType::StatusRequest: {
-            if (!needsEmpty())
-                return;
-            v1::StatusInfo s;
-            const CoilCurrents_A m = measured_A();
-            for (std::size_t i = 0; i < kCoilCount; ++i)
-                s.measured_mA[i] = v1::toNearestMilliamps(m[i]);
-            s.temperature_cC = static_cast<std::int16_t>(std::lround(temperature_C_ * 100.0));
-            s.fault_flags = faults_;
-            s.last_applied_sequence = last_applied_sequence_;
-            s.armed = armed_;
-            reply(f.sequence, v1::MessageType::Status, v1::encodeStatusInfo(s));
+        case portable::PeerEvent::Energised:
+            core_.log(at, AmplifierEventKind::Energised, "coils energised");
             return;
-        }
-        case v1::MessageType::SetCurrents: {
-            const auto mA = v1::decodeCurrents(f.payload);
-            if (!mA) {
-                nack(f, v1::NackReason::BadLength);
-                return;
-            }
-            if (!armed_) {
-                nack(f, v1::NackReason::NotArmed);
-                return;
-            }
-            CoilCurrents_A a{};
-            for (std::size_t i = 0; i < kCoilCount; ++i)
-                a[i] = v1::fromMilliamps((*mA)[i]);
-            if (!withinLimits(a)) {
-                nack(f, v1::NackReason::OverLimit);  // refused whole: never clip one coil
-                return;
-            }
-            setpoint_A_ = a;
-            last_applied_sequence_ = f.sequence;
-            ack(f);
-            return;
-        }
-        default:
-            nack(f, v1::NackReason::UnknownType);
+        case portable::PeerEvent::Zeroed:
+            core_.log(at, AmplifierEventKind::Zeroed, "every coil at zero");
             return;
     }
 }
 
 void AmplifierCore::handleSerialTransfer(const st::Packet& p, Micros now) {
-    last_valid_ = now;
     if (!connected_) {
         log(now, AmplifierEventKind::Connected, "connected: first command packet");
         connected_ = true;
@@ -243,7 +222,7 @@ void AmplifierCore::handleSerialTransfer(const st::Packet& p, Micros now) {
             a[i] = (*values)[static_cast<std::size_t>(st::Field::Coil1) + i];
         }
         if (withinLimits(a))
-            setpoint_A_ = a;
+            peer_.setSetpoints_A(a.data());
     }
     st::appendPacket(output_, 0, st::encodeMeasured(measured_A()));
 }
@@ -255,42 +234,21 @@ void AmplifierCore::tick(Micros now) {
 
     if (overcurrent_at_ && !overcurrent_fired_ && now >= *overcurrent_at_) {
         overcurrent_fired_ = true;
-        faults_ |= bit(coils::CoilFault::Overcurrent);
-        zeroAll();
-        armed_ = false;
+        peer_.latchFault(bit(coils::CoilFault::Overcurrent));
         log(now, AmplifierEventKind::Fault,
             "fault: overcurrent on coil " + std::to_string(overcurrent_channel_ + 1) +
                 ": every coil zeroed, disarmed");
     }
-    if (config_.protocol == AmplifierProtocol::V1 && armed_ && last_valid_ &&
-        now - *last_valid_ >= config_.watchdog) {
-        const Micros silent = now - *last_valid_;
-        zeroAll();
-        armed_ = false;
-        faults_ |= bit(coils::CoilFault::WatchdogExpired);
-        log(now, AmplifierEventKind::WatchdogZeroed,
-            "watchdog zeroed every coil: no valid frame for " + ms(silent) +
-                " (silent_us=" + std::to_string(silent.count()) + ")");
-    }
+    // The watchdog and the slew toward the setpoints: the firmware's own code. The peer arms
+    // only on a v1 ARM, so under SerialTransfer its watchdog never fires (that firmware has none).
+    peer_.tick(now.count());
 
-    // Outputs follow the setpoints at the slew limit.
-    const double max_step = config_.slew_A_per_s * std::chrono::duration<double>(dt).count();
     double sum_sq = 0.0;
-    for (std::size_t i = 0; i < kCoilCount; ++i) {
-        const double delta = setpoint_A_[i] - output_A_[i];
-        output_A_[i] += std::clamp(delta, -max_step, max_step);
-        sum_sq += output_A_[i] * output_A_[i];
-    }
+    for (std::size_t i = 0; i < kCoilCount; ++i)
+        sum_sq += peer_.output_A(i) * peer_.output_A(i);
     const double target_C = config_.ambient_C + config_.heating_C_per_A2 * sum_sq;
     const double alpha = std::min(1.0, std::chrono::duration<double>(dt).count() / 5.0);
     temperature_C_ += (target_C - temperature_C_) * alpha;
-
-    const bool energised = sum_sq > 0.0;
-    if (energised != energised_) {
-        energised_ = energised;
-        log(now, energised ? AmplifierEventKind::Energised : AmplifierEventKind::Zeroed,
-            energised ? "coils energised" : "every coil at zero");
-    }
 }
 
 }  // namespace microsteer::amplifier

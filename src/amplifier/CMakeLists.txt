@@ -3,6 +3,11 @@
 add_library(microsteer_amplifier STATIC
   AmplifierCore.cpp
   AmplifierEvent.cpp
+  # The part the ATmega2560 firmware compiles too (firmware/microsteer_mega): C++14, no std::.
+  portable/HBridgeDrive.cpp
+  portable/LabBoardWiring.cpp
+  portable/V1FrameParser.cpp
+  portable/V1Peer.cpp
 )
 target_link_libraries(microsteer_amplifier PUBLIC microsteer_core microsteer_coils_interface
   microsteer_coils_wire)

@@ -1,7 +1,10 @@
 #pragma once
-// The amplifier side of the coil link as portable C++ with no OS calls, so the same code
-// could run on the amplifier's microcontroller: bytes in (receive), bytes out (takeOutput),
-// time advanced by the caller (tick). The emulator wraps it around a pseudo-terminal.
+// The amplifier side of the coil link with no OS calls: bytes in (receive), bytes out
+// (takeOutput), time advanced by the caller (tick). The emulator wraps it around a
+// pseudo-terminal. Protocol v1 and the coil outputs are portable::V1Peer, the very code the
+// ATmega2560 firmware runs (firmware/microsteer_mega, docs/firmware.md); this class adds what
+// only a simulated amplifier has: the event log as text, measurement noise, a temperature
+// model, fault injection and the SerialTransfer profile.
 //
 // Protocol v1 behaviour: HELLO -> HELLO_REPLY; ARM clears latched faults and arms;
 // SET_CURRENTS (armed, within limits) sets the setpoints, which the outputs follow at the
@@ -20,6 +23,7 @@
 
 #include "microsteer/amplifier/AmplifierConfig.h"
 #include "microsteer/amplifier/AmplifierEvent.h"
+#include "microsteer/amplifier/portable/V1Peer.h"
 #include "microsteer/coils/ProtocolV1.h"
 #include "microsteer/coils/SerialTransferProtocol.h"
 
@@ -30,16 +34,19 @@ class AmplifierCore {
     using Micros = std::chrono::microseconds;
 
     explicit AmplifierCore(AmplifierConfig config);
+    // The peer holds a reference to this object's I/O adapter: it stays where it is built.
+    AmplifierCore(const AmplifierCore&) = delete;
+    AmplifierCore& operator=(const AmplifierCore&) = delete;
 
     void receive(std::span<const std::uint8_t> bytes, Micros now);
     void tick(Micros now);
     std::vector<std::uint8_t> takeOutput();
     std::vector<AmplifierEvent> takeEvents();
 
-    bool armed() const { return armed_; }
-    const CoilCurrents_A& output_A() const { return output_A_; }
+    bool armed() const { return peer_.armed(); }
+    CoilCurrents_A output_A() const;
     CoilCurrents_A measured_A();
-    std::uint32_t faultFlags() const { return faults_; }
+    std::uint32_t faultFlags() const { return peer_.faultFlags(); }
     std::uint64_t rxErrors() const;
 
     // Fault injection (the emulator's flags).
@@ -48,32 +55,46 @@ class AmplifierCore {
     void setDropEvery(std::uint32_t n);                     // ignore every n-th valid frame
 
   private:
-    void handleV1(const coils::v1::Frame& frame, Micros now);
+    // The peer's surroundings in the emulator: replies into output_, STATUS from the noisy
+    // measurement and the temperature model, events as the log's text.
+    class PeerIo : public portable::V1PeerIo {
+      public:
+        explicit PeerIo(AmplifierCore& core) : core_(core) {}
+        void write(const std::uint8_t* bytes, std::size_t count) override;
+        void measure(std::int32_t measured_mA[portable::kCoils],
+                     std::int16_t& temperature_cC) override;
+        void onEvent(portable::PeerEvent event, std::int64_t at_us, std::int64_t value) override;
+
+      private:
+        AmplifierCore& core_;
+    };
+    // Frames from the peer's parser, through the drop-every fault, into the peer.
+    class FrameGate : public portable::V1FrameSink {
+      public:
+        explicit FrameGate(AmplifierCore& core) : core_(core) {}
+        void onFrame(const portable::V1Frame& frame) override;
+
+      private:
+        AmplifierCore& core_;
+    };
+
     void handleSerialTransfer(const coils::serialtransfer::Packet& packet, Micros now);
-    void reply(std::uint16_t seq, coils::v1::MessageType type, std::span<const std::uint8_t> p);
-    void ack(const coils::v1::Frame& f);
-    void nack(const coils::v1::Frame& f, coils::v1::NackReason reason);
-    void zeroAll();
     void log(Micros at, AmplifierEventKind kind, std::string text);
     bool dropThisOne();
     bool withinLimits(const CoilCurrents_A& a) const;
 
     AmplifierConfig config_;
-    coils::v1::Decoder v1_decoder_;
+    PeerIo peer_io_{*this};
+    portable::V1Peer peer_;
+    portable::V1FrameParser v1_parser_;
+    FrameGate frame_gate_{*this};
     coils::serialtransfer::Decoder st_decoder_;
     std::vector<std::uint8_t> output_;
     std::vector<AmplifierEvent> events_;
     std::mt19937_64 rng_;
     std::normal_distribution<double> noise_{0.0, 1.0};
 
-    bool armed_{false};
     bool connected_{false};
-    bool energised_{false};
-    CoilCurrents_A setpoint_A_{};
-    CoilCurrents_A output_A_{};
-    std::uint32_t faults_{0};
-    std::uint16_t last_applied_sequence_{0};
-    std::optional<Micros> last_valid_;
     std::optional<Micros> last_tick_;
     double temperature_C_{25.0};
 
