@@ -32,6 +32,10 @@ packages=(
   clang-format
   # fuzzing (scripts/fuzz.sh, run by CI): clang with libFuzzer and its sanitizer runtimes
   clang-14 libclang-rt-14-dev
+  # the lab board's firmware (scripts/build-firmware.sh, run by CI; docs/firmware.md): avr-g++
+  # (GCC 5.4, hence the portable code's C++14), the C library and headers for the ATmega2560,
+  # and avr-objcopy/avr-size. Flashing needs avrdude too, on the lab's machine only.
+  gcc-avr avr-libc binutils-avr
 )
 
 if [[ "${1:-}" == "--list" ]]; then
