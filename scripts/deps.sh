@@ -36,6 +36,8 @@ packages=(
   # (GCC 5.4, hence the portable code's C++14), the C library and headers for the ATmega2560,
   # and avr-objcopy/avr-size. Flashing needs avrdude too, on the lab's machine only.
   gcc-avr avr-libc binutils-avr
+  # simavr's ATmega2560 runs that firmware's .elf in tests/integration/firmware_sim
+  libsimavr-dev
 )
 
 if [[ "${1:-}" == "--list" ]]; then

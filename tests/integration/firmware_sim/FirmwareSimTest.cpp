@@ -1,0 +1,201 @@
+// The firmware as built for the lab's board (build/firmware/microsteer_mega.elf) on a simulated
+// ATmega2560 (simavr): protocol v1 over its real UART code, the duty on the lab's PWM compare
+// registers, the 200 ms watchdog and the hardware watchdog, all in simulated CPU time.
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "SimulatedMega.h"
+#include "microsteer/coils/CoilDriver.h"
+#include "microsteer/coils/ProtocolV1.h"
+
+namespace {
+
+using namespace microsteer;
+using microsteer::testing::SimulatedMega;
+namespace v1 = microsteer::coils::v1;
+using std::chrono::microseconds;
+using std::chrono::milliseconds;
+
+// ATmega2560 data-space addresses (avr-libc's iom2560.h).
+constexpr std::uint16_t kPORTA = 0x22;  // ENR/ENL of lab coils 3, 2, 1, 6 (D22..D29)
+constexpr std::uint16_t kPORTC = 0x28;  // ENR/ENL of lab coils 4, 5 (D30..D33 on PC7..PC4)
+constexpr std::uint16_t kWDTCSR = 0x60;
+
+// Each lab coil's PWMR and PWML compare registers (MegaBoard.h's table).
+struct Legs {
+    std::uint16_t r;
+    std::uint16_t l;
+};
+constexpr Legs kLabCoil[7] = {{0, 0},         {0x9A, 0x9C},  // 1 +Y: OC3B D2, OC3C D3
+                              {0x12C, 0x12A},                // 2 +X: OC5C D44, OC5B D45
+                              {0xA8, 0xAA},                  // 3 -Y: OC4A D6, OC4B D7
+                              {0xB3, 0xB4},                  // 4 -X: OC2A D10, OC2B D9
+                              {0x8A, 0x88},                  // 5 +Z: OC1B D12, OC1A D11
+                              {0xAC, 0x128}};                // 6 -Z: OC4C D8, OC5A D46
+
+struct Board {
+    std::unique_ptr<SimulatedMega> mega;
+    v1::Decoder decoder;
+    std::uint16_t seq{1};
+
+    Board() {
+        std::string error;
+        mega = SimulatedMega::load(MICROSTEER_FIRMWARE_ELF, error);
+        if (mega)
+            mega->runFor(milliseconds(2));  // boot
+        else
+            ADD_FAILURE() << error;
+    }
+
+    // Sends one frame, runs `run_for`, returns the frames the firmware answered. 6 ms: simavr
+    // paces the UART at 250000 baud (it leaves out the double-speed bit), so a 55-byte HELLO
+    // reply takes 2.2 ms after the request's 0.4 ms.
+    std::vector<v1::Frame> exchange(v1::MessageType type, const std::vector<std::uint8_t>& payload,
+                                    microseconds run_for = milliseconds(6)) {
+        mega->send(v1::encodeFrame(seq++, type, payload));
+        mega->runFor(run_for);
+        std::vector<v1::Frame> replies;
+        decoder.feed(mega->takeReceived(), replies);
+        return replies;
+    }
+
+    std::uint8_t r(int lab_coil) const { return mega->data(kLabCoil[lab_coil].r); }
+    std::uint8_t l(int lab_coil) const { return mega->data(kLabCoil[lab_coil].l); }
+    bool bridgesEnabled() const {
+        return mega->data(kPORTA) == 0xFF && (mega->data(kPORTC) & 0xF0) == 0xF0;
+    }
+    bool bridgesInhibited() const {
+        return mega->data(kPORTA) == 0x00 && (mega->data(kPORTC) & 0xF0) == 0x00;
+    }
+    bool everyLegAtZero() const {
+        for (int c = 1; c <= 6; ++c) {
+            if (r(c) != 0 || l(c) != 0)
+                return false;
+        }
+        return true;
+    }
+
+    // ARM, then the currents, then heartbeats for `hold` so the outputs finish their slew.
+    void armAndDrive(const v1::Milliamps6& mA, milliseconds hold) {
+        ASSERT_EQ(exchange(v1::MessageType::Arm, {}).at(0).type, v1::MessageType::Ack);
+        const auto r = exchange(v1::MessageType::SetCurrents, v1::encodeCurrents(mA));
+        ASSERT_EQ(r.at(0).type, v1::MessageType::Ack);
+        for (auto t = milliseconds(0); t < hold; t += milliseconds(50))
+            exchange(v1::MessageType::Heartbeat, {}, milliseconds(50));
+        exchange(v1::MessageType::Heartbeat, {});  // the last valid frame: 6 ms ago on return
+    }
+
+    std::optional<v1::StatusInfo> status() {
+        const auto r = exchange(v1::MessageType::StatusRequest, {});
+        if (r.empty() || r[0].type != v1::MessageType::Status)
+            return std::nullopt;
+        return v1::decodeStatusInfo(r[0].payload);
+    }
+};
+
+TEST(FirmwareOnSimulatedMega, AnswersHelloWithItsNameLimitsAndWatchdog) {
+    Board b;
+    ASSERT_TRUE(b.mega);
+    const auto r = b.exchange(v1::MessageType::Hello, {});
+    ASSERT_EQ(r.size(), 1u);
+    ASSERT_EQ(r[0].type, v1::MessageType::HelloReply);
+    const auto hello = v1::decodeHelloInfo(r[0].payload);
+    ASSERT_TRUE(hello.has_value());
+    EXPECT_EQ(hello->firmware_name, "microsteer-mega");
+    EXPECT_EQ(hello->coil_count, 6);
+    for (const std::int32_t mA : hello->max_current_mA)
+        EXPECT_EQ(mA, 5000);  // BoardConfig.h's full scale
+    EXPECT_EQ(hello->watchdog_ms, 200);
+    // Disarmed after boot: nothing driven, every bridge inhibited.
+    EXPECT_TRUE(b.everyLegAtZero());
+    EXPECT_TRUE(b.bridgesInhibited());
+    const auto refused =
+        b.exchange(v1::MessageType::SetCurrents, v1::encodeCurrents({1000, 0, 0, 0, 0, 0}));
+    ASSERT_EQ(refused.at(0).type, v1::MessageType::Nack);
+    EXPECT_EQ(v1::decodeNack(refused[0].payload)->reason, v1::NackReason::NotArmed);
+}
+
+TEST(FirmwareOnSimulatedMega, CurrentsReachTheLabsPwmLegsWithTheLabsSigns) {
+    Board b;
+    ASSERT_TRUE(b.mega);
+    // +x 1 A, -x 1 A, +y -2.5 A, -y 0, +z 0.5 A, -z 5 A; full scale 5 A on every coil.
+    b.armAndDrive({1000, 1000, -2500, 0, 500, 5000}, milliseconds(100));
+    EXPECT_TRUE(b.bridgesEnabled());
+    // +x is lab coil 2, positive duty 0.2: PWMR 51.
+    EXPECT_EQ(b.r(2), 51);
+    EXPECT_EQ(b.l(2), 0);
+    // -x is lab coil 4, whose duty the lab negates (set4(-Bx)): PWML 51.
+    EXPECT_EQ(b.r(4), 0);
+    EXPECT_EQ(b.l(4), 51);
+    // +y -2.5 A is lab coil 1 at duty -0.5: PWML 127 (127.5 truncated).
+    EXPECT_EQ(b.r(1), 0);
+    EXPECT_EQ(b.l(1), 127);
+    // -y at zero: lab coil 3 off.
+    EXPECT_EQ(b.r(3), 0);
+    EXPECT_EQ(b.l(3), 0);
+    // +z 0.5 A: lab coil 5 PWMR 25 (25.5 truncated).
+    EXPECT_EQ(b.r(5), 25);
+    EXPECT_EQ(b.l(5), 0);
+    // -z 5 A: lab coil 6 at duty -1, PWML full on.
+    EXPECT_EQ(b.r(6), 0);
+    EXPECT_EQ(b.l(6), 255);
+    const auto s = b.status();
+    ASSERT_TRUE(s.has_value());
+    EXPECT_TRUE(s->armed);
+    EXPECT_EQ(s->fault_flags, 0u);
+}
+
+TEST(FirmwareOnSimulatedMega, WatchdogZeroesEveryLegAndInhibitsTheBridgesWhenTheHostFallsSilent) {
+    Board b;
+    ASSERT_TRUE(b.mega);
+    b.armAndDrive({2000, 2000, 2000, 2000, 2000, 2000}, milliseconds(100));
+    ASSERT_TRUE(b.bridgesEnabled());
+    ASSERT_FALSE(b.everyLegAtZero());
+    // The host dies. 186 ms after its last frame the duty is still on (the watchdog is 200 ms)...
+    b.mega->runFor(milliseconds(180));
+    EXPECT_TRUE(b.bridgesEnabled());
+    EXPECT_FALSE(b.everyLegAtZero());
+    // ...and 216 ms after it every leg is at zero.
+    b.mega->runFor(milliseconds(30));
+    EXPECT_TRUE(b.everyLegAtZero());
+    EXPECT_TRUE(b.bridgesInhibited());
+    const auto s = b.status();
+    ASSERT_TRUE(s.has_value());
+    EXPECT_FALSE(s->armed);
+    EXPECT_EQ(s->fault_flags, static_cast<std::uint32_t>(coils::CoilFault::WatchdogExpired));
+    // Only an explicit ARM brings the coils back.
+    b.mega->runFor(milliseconds(100));
+    EXPECT_TRUE(b.everyLegAtZero());
+}
+
+TEST(FirmwareOnSimulatedMega, HardwareWatchdogResetsAHungMcuAndTheBoardComesBackDisarmed) {
+    Board b;
+    ASSERT_TRUE(b.mega);
+    EXPECT_NE(b.mega->data(kWDTCSR) & 0x08, 0) << "WDE: the hardware watchdog is on";
+    b.armAndDrive({2000, 0, 0, 0, 0, 0}, milliseconds(100));
+    ASSERT_EQ(b.r(2), 102);
+    b.mega->hang();
+    b.mega->runFor(milliseconds(100));  // hung: nothing runs, the duty stays
+    EXPECT_EQ(b.r(2), 102);
+    // WDTO_120MS (nominal; simavr times it from the 128 kHz oscillator): reset, and the
+    // firmware restarts with everything off.
+    bool reset = false;
+    for (int ms = 0; ms < 200 && !reset; ++ms) {
+        b.mega->runFor(milliseconds(1));
+        reset = b.mega->data(kPORTA) == 0x00;
+    }
+    ASSERT_TRUE(reset) << "no reset within 300 ms of the hang";
+    b.mega->unhang();
+    b.mega->runFor(milliseconds(5));
+    EXPECT_TRUE(b.everyLegAtZero());
+    EXPECT_TRUE(b.bridgesInhibited());
+    const auto hello = b.exchange(v1::MessageType::Hello, {});
+    ASSERT_EQ(hello.size(), 1u);
+    EXPECT_EQ(hello[0].type, v1::MessageType::HelloReply);
+    const auto s = b.status();
+    ASSERT_TRUE(s.has_value());
+    EXPECT_FALSE(s->armed);
+}
+
+}  // namespace
