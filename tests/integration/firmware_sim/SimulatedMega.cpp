@@ -1,5 +1,7 @@
 #include "SimulatedMega.h"
 
+#include <cstdlib>
+
 extern "C" {
 #include <simavr/avr_uart.h>
 #include <simavr/sim_avr.h>
@@ -15,8 +17,8 @@ constexpr std::uint32_t kClock_Hz = 16000000;
 std::unique_ptr<SimulatedMega> SimulatedMega::load(const std::string& elf_path,
                                                    std::string& error) {
     std::unique_ptr<SimulatedMega> m(new SimulatedMega());
-    elf_firmware_t firmware{};
-    if (elf_read_firmware(elf_path.c_str(), &firmware) != 0) {
+    m->firmware_ = std::make_unique<elf_firmware_t>();
+    if (elf_read_firmware(elf_path.c_str(), m->firmware_.get()) != 0) {
         error = "simavr cannot read " + elf_path;
         return nullptr;
     }
@@ -28,7 +30,7 @@ std::unique_ptr<SimulatedMega> SimulatedMega::load(const std::string& elf_path,
     avr_init(m->avr_);
     m->avr_->frequency = kClock_Hz;
     m->avr_->log = 0;
-    avr_load_firmware(m->avr_, &firmware);
+    avr_load_firmware(m->avr_, m->firmware_.get());
 
     std::uint32_t flags = 0;
     avr_ioctl(m->avr_, AVR_IOCTL_UART_GET_FLAGS('0'), &flags);
@@ -47,6 +49,16 @@ std::unique_ptr<SimulatedMega> SimulatedMega::load(const std::string& elf_path,
 SimulatedMega::~SimulatedMega() {
     if (avr_ != nullptr)
         avr_terminate(avr_);
+    if (firmware_) {
+        // simavr has no function that frees what elf_read_firmware allocated.
+        for (std::uint32_t i = 0; i < firmware_->symbolcount; ++i)
+            std::free(firmware_->symbol[i]);
+        std::free(firmware_->symbol);
+        std::free(firmware_->flash);
+        std::free(firmware_->eeprom);
+        std::free(firmware_->fuse);
+        std::free(firmware_->lockbits);
+    }
 }
 
 void SimulatedMega::onOutput(avr_irq_t*, std::uint32_t value, void* self) {

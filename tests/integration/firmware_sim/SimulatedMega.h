@@ -13,6 +13,7 @@
 
 struct avr_t;
 struct avr_irq_t;
+struct elf_firmware_t;
 
 namespace microsteer::testing {
 
@@ -46,6 +47,7 @@ class SimulatedMega {
     static void onXon(avr_irq_t* irq, std::uint32_t value, void* self);
     static void onXoff(avr_irq_t* irq, std::uint32_t value, void* self);
 
+    std::unique_ptr<elf_firmware_t> firmware_;  // what simavr read from the .elf, freed last
     avr_t* avr_{nullptr};
     avr_irq_t* uart_in_{nullptr};
     bool uart_full_{false};
