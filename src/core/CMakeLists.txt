@@ -2,6 +2,8 @@
 # OS call is a thread asking for real-time scheduling, ThreadPriority).
 add_library(microsteer_core STATIC
   CurrentEncoding.cpp
+  DeviceEvent.cpp
+  DeviceEventLog.cpp
   OverlayScene.cpp
   Result.cpp
   Telemetry.cpp

@@ -1,4 +1,5 @@
 microsteer_add_gtest(microsteer_core_tests
   SOURCES ImageToLabTest.cpp AnglesTest.cpp ThreadPriorityTest.cpp CurrentEncodingTest.cpp
+  DeviceEventLogTest.cpp
   LIBS microsteer_core
   LABELS unit)
