@@ -6,6 +6,7 @@ add_executable(microsteer-cli
   ArgParser.cpp
   ProgressLine.cpp
   DetectCommand.cpp
+  EventPrinter.cpp
   FaultReport.cpp
   FrameReader.cpp
   RecordingInput.cpp

@@ -12,6 +12,7 @@
 
 #include "ArgParser.h"
 #include "Commands.h"
+#include "EventPrinter.h"
 #include "FaultReport.h"
 #include "SessionOptions.h"
 #include "SignalWatch.h"
@@ -51,12 +52,14 @@ Result<void> saveAnnotatedSnapshot(const pipeline::LoopSnapshot& snapshot,
 
 // Starts the recorder the plan asks for (or none). Errors name the folder.
 Result<std::unique_ptr<pipeline::SnapshotRecorder>> startRecorder(
-    const RunPlan& plan, const pipeline::PipelineSettings& settings, const std::string& source) {
+    const RunPlan& plan, const pipeline::PipelineSettings& settings, const std::string& source,
+    std::shared_ptr<const DeviceEventLog> events) {
     if (!plan.recording)
         return std::unique_ptr<pipeline::SnapshotRecorder>{};
     record::RecordingSettings r = *plan.recording;
     r.source_description = source;
-    return pipeline::SnapshotRecorder::start(r, settings);
+    // Every event of the run, the devices' opening included.
+    return pipeline::SnapshotRecorder::start(r, settings, std::move(events), 0);
 }
 
 // The recorder's own count of what the files hold (the sidecar says the same).
@@ -64,8 +67,8 @@ void printRecording(std::ostream& out, const pipeline::SnapshotRecorder& recorde
                     const Result<void>& stopped) {
     const record::RecorderStatus s = recorder.status();
     out << "recorded: " << s.frames_written << " frames, " << s.frames_dropped << " dropped, "
-        << s.telemetry_rows << " telemetry rows, " << s.video_s << " s of video, "
-        << s.bytes_on_disk / 1024 << " KiB in";
+        << s.telemetry_rows << " telemetry rows, " << s.events_written << " events, " << s.video_s
+        << " s of video, " << s.bytes_on_disk / 1024 << " KiB in";
     for (const auto& f : s.files)
         out << " " << f.string();
     out << "\n";
@@ -219,7 +222,7 @@ Result<void> keepFrame(pipeline::LockstepRunner& runner, std::optional<RawFrameW
 // Steps until the plan is done, the source ends, a fault is latched or a signal arrives.
 RunEnd stepUntilDone(pipeline::LockstepRunner& runner, const RunPlan& plan, SignalWatch& signals,
                      std::optional<RawFrameWriter>& writer, pipeline::SnapshotRecorder* recorder,
-                     pipeline::LoopSnapshot& snapshot, std::ostream& err) {
+                     pipeline::LoopSnapshot& snapshot, EventPrinter& events, std::ostream& err) {
     const double fps = runner.devices().camera->nominalFps().value_or(30.0);
     // A signal ends the wait for a frame too: a source that stopped delivering cannot hold
     // the run (or Ctrl-C) hostage.
@@ -231,6 +234,7 @@ RunEnd stepUntilDone(pipeline::LockstepRunner& runner, const RunPlan& plan, Sign
         if (const int s = signals.pending())
             return {s == SIGINT ? "interrupted (SIGINT)" : "terminated (SIGTERM)", 0};
         const Result<void> stepped = runner.step(std::chrono::milliseconds(2000), interrupted);
+        events.printNew(err);
         if (!stepped && !runner.core().fault()) {
             if (signals.pending())
                 continue;  // said at the top of the loop
@@ -258,14 +262,16 @@ RunEnd stepUntilDone(pipeline::LockstepRunner& runner, const RunPlan& plan, Sign
 
 // As fast as the CPU allows, one thread, deterministic: the simulated microscope by default.
 int runLockstep(pipeline::Devices devices, const pipeline::PipelineSettings& settings,
-                const RunPlan& plan, SignalWatch& signals, std::ostream& out, std::ostream& err) {
+                const RunPlan& plan, SignalWatch& signals, EventPrinter& events, std::ostream& out,
+                std::ostream& err) {
     const ImageToLab image_to_lab = devices.image_to_lab;
     pipeline::LockstepRunner runner(std::move(devices), settings);
     postPlan(plan, image_to_lab, runner);
     std::optional<RawFrameWriter> writer;
     if (!plan.write_frames.empty())
         writer.emplace(plan.write_frames);
-    auto recorder = startRecorder(plan, settings, runner.devices().camera->describe());
+    auto recorder =
+        startRecorder(plan, settings, runner.devices().camera->describe(), runner.events());
     if (!recorder) {
         err << "microsteer-cli run: " << recorder.error().message << "\n";
         return 1;
@@ -274,9 +280,10 @@ int runLockstep(pipeline::Devices devices, const pipeline::PipelineSettings& set
 
     const SteadyTime start = SteadyClock::now();
     const RunEnd end =
-        stepUntilDone(runner, plan, signals, writer, recorder.value().get(), snapshot, err);
+        stepUntilDone(runner, plan, signals, writer, recorder.value().get(), snapshot, events, err);
     int status = end.status;
-    runner.devices().coils->safeStop();
+    runner.stopCoils();
+    events.printNew(err);
     Totals totals;
     totals.frames = runner.framesProcessed();
     totals.dropped = runner.devices().camera->droppedFrames() + runner.framesUnreadable();
@@ -311,9 +318,11 @@ int runLockstep(pipeline::Devices devices, const pipeline::PipelineSettings& set
 // Watches the threaded loop until the plan is done, the source ends, a fault is latched or a
 // signal arrives; why it ended ("" when the plan is done).
 std::string watchUntilDone(const pipeline::ClosedLoop& loop, const RunPlan& plan,
-                           SignalWatch& signals, SteadyTime start) {
+                           SignalWatch& signals, SteadyTime start, EventPrinter& events,
+                           std::ostream& err) {
     while (true) {
         std::this_thread::sleep_for(std::chrono::milliseconds(5));
+        events.printNew(err);
         if (const int s = signals.pending())
             return s == SIGINT ? "interrupted (SIGINT)" : "terminated (SIGTERM)";
         const std::shared_ptr<const pipeline::LoopSnapshot> last = loop.latestSnapshot();
@@ -332,10 +341,11 @@ std::string watchUntilDone(const pipeline::ClosedLoop& loop, const RunPlan& plan
 
 // The threaded loop, paced by the source (a camera, or the simulator in real time).
 int runThreaded(pipeline::Devices devices, const pipeline::PipelineSettings& settings,
-                const RunPlan& plan, SignalWatch& signals, std::ostream& out, std::ostream& err) {
+                const RunPlan& plan, SignalWatch& signals, EventPrinter& events, std::ostream& out,
+                std::ostream& err) {
     const ImageToLab image_to_lab = devices.image_to_lab;
     const double fps = devices.camera->nominalFps().value_or(30.0);
-    auto recorder = startRecorder(plan, settings, devices.camera->describe());
+    auto recorder = startRecorder(plan, settings, devices.camera->describe(), devices.events);
     if (!recorder) {
         err << "microsteer-cli run: " << recorder.error().message << "\n";
         return 1;
@@ -359,8 +369,9 @@ int runThreaded(pipeline::Devices devices, const pipeline::PipelineSettings& set
     postPlan(plan, image_to_lab, loop);
     const SteadyTime start = SteadyClock::now();
     loop.start();
-    const std::string end_reason = watchUntilDone(loop, plan, signals, start);
+    const std::string end_reason = watchUntilDone(loop, plan, signals, start, events, err);
     loop.stop();
+    events.printNew(err);
     const std::shared_ptr<const pipeline::LoopSnapshot> last = loop.latestSnapshot();
     if (!write_error.empty())
         err << "microsteer-cli run: " << write_error << "\n";
@@ -425,7 +436,10 @@ int runCommand(const CommandArgs& args, std::ostream& out, std::ostream& err) {
                 "video format for --record: mjpeg (MKV) | ffv1 (MKV, lossless) | h264 (MP4)",
                 "mjpeg")
         .option("log", "FOLDER", "record telemetry CSV, tracks CSV and the sidecar (no video)")
-        .option("snapshot", "FILE.png", "save the last frame with its overlays as PNG at the end");
+        .option("snapshot", "FILE.png", "save the last frame with its overlays as PNG at the end")
+        .flag("verbose",
+              "print each device event (open, connect, arm, disarm, fault, limit hit, e-stop, "
+              "stall, end of the source) on stderr as it happens");
     if (!p.parse(args, out))
         return 0;
 
@@ -504,7 +518,11 @@ int runCommand(const CommandArgs& args, std::ostream& out, std::ostream& err) {
     // Before any device starts a thread (the amplifier driver has one), so every thread
     // inherits the blocked SIGINT/SIGTERM and only the run loop sees them.
     SignalWatch signals;
-    Result<pipeline::Devices> devices = pipeline::openDevices(settings);
+    // The session's event log: --verbose prints it, a recording stores it (events.csv).
+    const auto event_log = std::make_shared<DeviceEventLog>();
+    EventPrinter events(event_log, "microsteer-cli run: ", p.given("verbose"));
+    Result<pipeline::Devices> devices = pipeline::openDevices(settings, {}, event_log);
+    events.printNew(err);
     if (!devices) {
         err << "microsteer-cli run: " << devices.error().message << "\n";
         return 1;
@@ -519,8 +537,8 @@ int runCommand(const CommandArgs& args, std::ostream& out, std::ostream& err) {
     if (!startup.report.empty())
         out << "tracking: " << startup.report << "\n";
     if (recorded_material && !plan.realtime)
-        return runLockstep(std::move(devices.value()), settings, plan, signals, out, err);
-    return runThreaded(std::move(devices.value()), settings, plan, signals, out, err);
+        return runLockstep(std::move(devices.value()), settings, plan, signals, events, out, err);
+    return runThreaded(std::move(devices.value()), settings, plan, signals, events, out, err);
 }
 
 }  // namespace microsteer::cli

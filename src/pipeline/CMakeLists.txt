@@ -8,6 +8,7 @@ add_library(microsteer_pipeline STATIC
   FrameWatchdog.cpp
   LockstepRunner.cpp
   LoopCore.cpp
+  LoopEvents.cpp
   OverlayBuilder.cpp
   PacedFrameSource.cpp
   PathFile.cpp

@@ -63,7 +63,10 @@ class ClosedLoop::Impl {
         , source_description_(devices_.camera->describe())
         , coil_description_(devices_.coils->describe())
         , source_is_simulation_(devices_.camera->isSimulation())
-        , capture_(std::make_shared<CaptureShared>(std::move(devices_.camera))) {}
+        , capture_(std::make_shared<CaptureShared>(std::move(devices_.camera))) {
+        core_.setEvents(loopEventsFor(devices_, settings_));
+        events_ = core_.events();  // a copy for the caller's thread (e-stop, stop)
+    }
 
     ~Impl() { stop(); }
 
@@ -83,6 +86,7 @@ class ClosedLoop::Impl {
             devices_.coils->safeStop();
             return;
         }
+        events_.loop("stop", EventSeverity::Info, "stop requested");
         stopping_ = true;
         capture_->stopping = true;
         capture_->slot.wakeUp();
@@ -107,6 +111,8 @@ class ClosedLoop::Impl {
         // loop keep the field off until an explicit Arm.
         devices_.coils->safeStop();
         emergency_requested_ = true;
+        events_.coils("e-stop", EventSeverity::Warning,
+                      "emergency stop: zero and disarm sent at once from the caller's thread");
     }
 
     std::shared_ptr<const LoopSnapshot> latestSnapshot() const {
@@ -120,6 +126,7 @@ class ClosedLoop::Impl {
 
     const PipelineSettings& settings() const { return settings_; }
     bool running() const { return running_; }
+    const std::shared_ptr<DeviceEventLog>& events() const { return devices_.events; }
 
   private:
     // On the capture thread; touches nothing but `shared`, which it co-owns.
@@ -175,6 +182,7 @@ class ClosedLoop::Impl {
             scheduling_ =
                 "loop thread: normal priority (the source delivers as fast as it is read, not at "
                 "its own rate)";
+        core_.events().loop("start", EventSeverity::Info, scheduling_);
         try {
             steerUntilStopped();
         } catch (const std::exception& e) {
@@ -207,6 +215,10 @@ class ClosedLoop::Impl {
             if (!taken.frame) {
                 if (taken.end) {
                     // The source ended or failed: nothing to steer on, so the field goes off.
+                    const bool at_end = taken.end->category == ErrorCategory::EndOfStream;
+                    core_.events().source(at_end ? "end of stream" : "failed",
+                                          at_end ? EventSeverity::Info : EventSeverity::Fault,
+                                          taken.end->message);
                     core_.emergencyStop();
                     end_message_ = std::string("source ") + toString(taken.end->category) + ": " +
                                    taken.end->message;
@@ -272,6 +284,8 @@ class ClosedLoop::Impl {
     Devices devices_;  // its camera is in capture_
     PipelineSettings settings_;
     LoopCore core_;
+    // The caller's threads' own copy of the labels (the loop thread uses core_'s).
+    LoopEvents events_;
     SnapshotPool snapshots_;
 
     std::atomic<bool> running_{false};
@@ -326,6 +340,9 @@ void ClosedLoop::setFrameObserver(
 }
 const PipelineSettings& ClosedLoop::settings() const {
     return impl_->settings();
+}
+std::shared_ptr<DeviceEventLog> ClosedLoop::events() const {
+    return impl_->events();
 }
 
 }  // namespace microsteer::pipeline

@@ -91,11 +91,65 @@ bool sourceSetsThePace(const PipelineSettings& settings) {
     return isLiveCamera(settings.source.spec) || settings.source.play_at_frame_rate;
 }
 
+std::string deviceLabel(DeviceRole role, const PipelineSettings& settings) {
+    switch (role) {
+        case DeviceRole::SimulatedWorld:
+            return "simulated world";
+        case DeviceRole::Source:
+            return "source: " + settings.source.spec;
+        case DeviceRole::Coils:
+            return "coils: " + settings.coils.spec;
+    }
+    return "device";
+}
+
+LoopEvents loopEventsFor(Devices& devices, const PipelineSettings& settings) {
+    if (!devices.events)
+        devices.events = std::make_shared<DeviceEventLog>();
+    return LoopEvents(devices.events, deviceLabel(DeviceRole::Coils, settings),
+                      deviceLabel(DeviceRole::Source, settings));
+}
+
 Result<Devices> openDevices(const PipelineSettings& settings) {
     return openDevices(settings, {});
 }
 
-Result<Devices> openDevices(const PipelineSettings& settings, const DeviceOpenObserver& observer) {
+namespace {
+
+// The amplifier the settings name, connected (openAmplifier returns connected drivers).
+Result<std::unique_ptr<coils::CoilDriver>> openRealCoils(const PipelineSettings& settings) {
+    Result<coils::AmplifierSpec> spec =
+        coils::AmplifierSpec::fromStrings(settings.coils.spec, settings.coils.protocol,
+                                          static_cast<std::uint32_t>(settings.coils.baud));
+    if (!spec)
+        return spec.error();
+    // The driver checks every command against the configured limit too (narrowed by the
+    // amplifier's HELLO); the loop's limiter gets the same effective limit from it.
+    spec.value().options.max_current_A = settings.coils.limits.max_abs_A;
+    // The amplifier's I/O thread puts emergency stops on the wire: one above the loop.
+    spec.value().options.io_thread_priority =
+        settings.loop.realtime_priority ? settings.loop.loop_priority + 1 : 0;
+    return coils::openAmplifier(spec.value());
+}
+
+// Logs a device's opening: what it is, or why it did not open (the error keeps its text).
+template <class T>
+Result<T> logged(Result<T> opened, DeviceEventLog& events, DeviceRole role,
+                 const PipelineSettings& settings, std::string_view operation) {
+    const std::string label = deviceLabel(role, settings);
+    if (!opened) {
+        events.append(label, std::string(operation) + " failed", EventSeverity::Fault,
+                      opened.error().message);
+    }
+    return opened;
+}
+
+}  // namespace
+
+Result<Devices> openDevices(const PipelineSettings& settings, const DeviceOpenObserver& observer,
+                            std::shared_ptr<DeviceEventLog> events) {
+    if (!events)
+        events = std::make_shared<DeviceEventLog>();
     const auto announce = [&](DeviceRole role) {
         if (observer)
             observer(role);
@@ -103,9 +157,12 @@ Result<Devices> openDevices(const PipelineSettings& settings, const DeviceOpenOb
     announce(DeviceRole::Source);
     // Settings from anywhere (a file, the CLI, the GUI's panels) meet their ranges here before
     // any device opens: an absurd value would otherwise hang the simulator or the detector.
-    if (Result<void> valid = validateSettings(settings); !valid)
+    if (Result<void> valid = validateSettings(settings); !valid) {
+        events->append("settings", "check", EventSeverity::Fault, valid.error().message);
         return valid.error();
+    }
     Devices devices;
+    devices.events = events;
     std::unique_ptr<coils::CoilDriver> simulated_coils;
     const bool sim_camera = isSimulated(settings.source.spec);
     const bool sim_coils = isSimulated(settings.coils.spec);
@@ -123,13 +180,15 @@ Result<Devices> openDevices(const PipelineSettings& settings, const DeviceOpenOb
             }
             simulated_coils = std::move(rig.coils);
         } catch (const std::exception& e) {
-            return makeError(ErrorCategory::InvalidArgument,
-                             std::string("simulation settings: ") + e.what());
+            const std::string text = std::string("simulation settings: ") + e.what();
+            events->append("simulated world", "create failed", EventSeverity::Fault, text);
+            return makeError(ErrorCategory::InvalidArgument, text);
         }
     }
     if (!sim_camera) {
         announce(DeviceRole::Source);
-        Result<Devices> with_camera = openRealCamera(settings, std::move(devices));
+        Result<Devices> with_camera = logged(openRealCamera(settings, std::move(devices)), *events,
+                                             DeviceRole::Source, settings, "open");
         if (!with_camera)
             return with_camera.error();
         devices = std::move(with_camera.value());
@@ -137,23 +196,15 @@ Result<Devices> openDevices(const PipelineSettings& settings, const DeviceOpenOb
             devices.camera = std::make_unique<PacedFrameSource>(std::move(devices.camera));
         devices.source_sets_the_pace = sourceSetsThePace(settings);
     }
+    events->append(deviceLabel(DeviceRole::Source, settings), "open", EventSeverity::Info,
+                   devices.camera->describe());
     if (sim_coils) {
         devices.coils = std::move(simulated_coils);
         devices.coils_simulated = true;
     } else {
         announce(DeviceRole::Coils);
-        Result<coils::AmplifierSpec> spec =
-            coils::AmplifierSpec::fromStrings(settings.coils.spec, settings.coils.protocol,
-                                              static_cast<std::uint32_t>(settings.coils.baud));
-        if (!spec)
-            return spec.error();
-        // The driver checks every command against the configured limit too (narrowed by the
-        // amplifier's HELLO); the loop's limiter gets the same effective limit from it.
-        spec.value().options.max_current_A = settings.coils.limits.max_abs_A;
-        // The amplifier's I/O thread puts emergency stops on the wire: one above the loop.
-        spec.value().options.io_thread_priority =
-            settings.loop.realtime_priority ? settings.loop.loop_priority + 1 : 0;
-        Result<std::unique_ptr<coils::CoilDriver>> amplifier = coils::openAmplifier(spec.value());
+        Result<std::unique_ptr<coils::CoilDriver>> amplifier =
+            logged(openRealCoils(settings), *events, DeviceRole::Coils, settings, "connect");
         if (!amplifier)
             return amplifier.error();
         if (devices.world) {
@@ -163,6 +214,8 @@ Result<Devices> openDevices(const PipelineSettings& settings, const DeviceOpenOb
             devices.coils = std::move(amplifier.value());
         }
     }
+    events->append(deviceLabel(DeviceRole::Coils, settings), "connect", EventSeverity::Info,
+                   devices.coils->describe());
     return devices;
 }
 

@@ -26,11 +26,25 @@ LockstepRunner::LockstepRunner(Devices devices, PipelineSettings settings)
     : devices_(std::move(devices))
     , settings_(std::move(settings))
     , core_(*devices_.coils, commanderOrThrow(settings_.coils, *devices_.coils),
-            devices_.image_to_lab, settings_, frameWatchdogFor(devices_)) {}
+            devices_.image_to_lab, settings_, frameWatchdogFor(devices_)) {
+    core_.setEvents(loopEventsFor(devices_, settings_));
+    core_.events().loop("start", EventSeverity::Info, "lockstep: one frame per step");
+}
 
 LockstepRunner::~LockstepRunner() {
-    if (devices_.coils)
-        devices_.coils->safeStop();
+    stopCoils();
+}
+
+void LockstepRunner::stopCoils() noexcept {
+    if (!devices_.coils)
+        return;
+    devices_.coils->safeStop();
+    if (coils_stopped_)
+        return;  // said already; nothing stepped since
+    coils_stopped_ = true;
+    if (core_.armed())
+        core_.events().coils("disarm", EventSeverity::Info, "the run is over: coils at zero");
+    core_.events().loop("stop", EventSeverity::Info, "lockstep runner stopped");
 }
 
 void LockstepRunner::post(LoopCommand command) {
@@ -43,6 +57,7 @@ void LockstepRunner::emergencyStop() noexcept {
 
 Result<void> LockstepRunner::step(std::chrono::milliseconds timeout,
                                   const Interrupted& interrupted) {
+    coils_stopped_ = false;
     bool was_interrupted = false;
     const Interrupted asked = [&] { return was_interrupted = interrupted && interrupted(); };
     Result<camera::FramePtr> grabbed = waitForFrame(timeout, asked);
@@ -50,8 +65,10 @@ Result<void> LockstepRunner::step(std::chrono::milliseconds timeout,
         // A stall has stopped the coils already and says so; keep its reason.
         const bool stalled =
             core_.fault() && core_.fault()->reason == FieldOffReason::CameraStalled;
-        if (!was_interrupted && !stalled)
+        if (!was_interrupted && !stalled) {
+            logSourceEnd(grabbed.error());
             core_.emergencyStop();
+        }
         return grabbed.error();
     }
     last_frame_ = std::move(grabbed.value());
@@ -87,6 +104,7 @@ Result<camera::FramePtr> LockstepRunner::waitForFrame(std::chrono::milliseconds 
             // (docs/camera.md). The frame watchdog still counts: skipping is not a frame.
             ++frames_unreadable_;
             last_unreadable_message_ = grabbed.error().message;
+            core_.events().source("skip image", EventSeverity::Warning, last_unreadable_message_);
         } else if (grabbed.error().category != ErrorCategory::Timeout) {
             return grabbed;
         }
@@ -98,6 +116,15 @@ Result<camera::FramePtr> LockstepRunner::waitForFrame(std::chrono::milliseconds 
         if (interrupted())
             return makeError(ErrorCategory::Transient, "interrupted while waiting for a frame");
     }
+}
+
+void LockstepRunner::logSourceEnd(const Error& error) {
+    if (error.category == ErrorCategory::EndOfStream)
+        core_.events().source("end of stream", EventSeverity::Info, error.message);
+    else if (error.category == ErrorCategory::Timeout)
+        core_.events().source("no frame", EventSeverity::Fault, error.message);
+    else
+        core_.events().source("failed", EventSeverity::Fault, error.message);
 }
 
 void LockstepRunner::process(SteadyTime available_at) {

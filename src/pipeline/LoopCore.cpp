@@ -1,7 +1,9 @@
 #include "microsteer/pipeline/LoopCore.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "microsteer/coils/CoilFaultText.h"
@@ -137,8 +139,11 @@ void LoopCore::handle(const LoopCommand& command, const camera::Frame& current_f
                        if (!armed) {
                            armed_ = false;
                            setMessage("cannot arm the coils: " + armed.error().message);
+                           events_.coils("arm", EventSeverity::Fault, message_);
                            return;
                        }
+                       events_.coils("arm", EventSeverity::Info, "armed");
+                       events_.fieldOff();  // a new limited stretch starts from here
                        armed_ = true;
                        disarmed_because_ = FieldOffReason::NotArmed;
                        last_command_source_time_s_.reset();
@@ -149,6 +154,7 @@ void LoopCore::handle(const LoopCommand& command, const camera::Frame& current_f
                        setMessage("");
                    },
                    [&](const Disarm&) {
+                       events_.coils("disarm", EventSeverity::Info, "disarmed on request");
                        coils_.safeStop();
                        armed_ = false;
                        disarmed_because_ = FieldOffReason::NotArmed;
@@ -206,6 +212,9 @@ void LoopCore::applyTrackingSettings(const TrackingSettings& tracking) {
 
 void LoopCore::emergencyStop() noexcept {
     coils_.safeStop();
+    if (armed_)
+        events_.coils("e-stop", EventSeverity::Warning, "coils at zero and disarmed");
+    events_.fieldOff();
     armed_ = false;
     disarmed_because_ = FieldOffReason::EmergencyStop;
     telemetry_.armed = false;
@@ -223,6 +232,14 @@ void LoopCore::shutdown() noexcept {
 
 void LoopCore::disarmBecause(FieldOffReason reason) noexcept {
     coils_.safeStop();
+    if (armed_) {
+        const std::string_view why = toString(reason);
+        std::array<char, 96> text{};
+        std::snprintf(text.data(), text.size(), "coils at zero and disarmed (%.*s)",
+                      static_cast<int>(why.size()), why.data());
+        events_.coils("disarm", EventSeverity::Warning, text.data());
+    }
+    events_.fieldOff();
     armed_ = false;
     disarmed_because_ = reason;
     telemetry_.armed = false;
@@ -256,6 +273,7 @@ void LoopCore::latchFault(FieldOffReason reason, const std::string& message, std
     f.after_a_frame = seen_frame_;
     f.last_frame_sequence = telemetry_.frame_sequence;
     fault_ = std::move(f);
+    events_.loop("fault latched", EventSeverity::Fault, message);
 }
 
 bool LoopCore::waitingForFrame(SteadyTime now) {
@@ -287,6 +305,7 @@ void LoopCore::cameraStalled(SteadyTime now) {
                " ms (the frame watchdog allows " +
                std::to_string(frame_watchdog_.deadline().count()) +
                " ms): coils at zero; arm again once frames arrive");
+    events_.source("frame watchdog", EventSeverity::Fault, message_);
     latchFault(FieldOffReason::CameraStalled, message_, 0);
 }
 
@@ -340,6 +359,7 @@ void LoopCore::commandFailed(const Error& error) {
     } else {
         setMessage("coil command failed, coils stopped: " + error.message);
     }
+    events_.coils("apply", EventSeverity::Fault, message_);
     latchFault(FieldOffReason::CoilFault, message_, status.fault_flags);
 }
 
@@ -354,6 +374,7 @@ void LoopCore::checkCoilHealth(const coils::CoilStatus& coil_status) {
         if (coil_status.fault_flags != 0)
             why += " [flags " + coils::describeFaultFlags(coil_status.fault_flags) + "]";
         setMessage("coil fault, coils stopped: " + why + "; fix the cause and arm again");
+        events_.coils("disarm", EventSeverity::Fault, message_);
         latchFault(FieldOffReason::CoilFault, message_, coil_status.fault_flags);
     } else if (!armed_ && faulted && !fault_) {
         // Disarmed, so nothing to stop; but the coils cannot be armed like this, and a run
@@ -398,6 +419,7 @@ const TelemetrySample& LoopCore::steer(const camera::Frame& frame, SteadyTime av
     // 2. Is the coil layer healthy?
     const coils::CoilStatus coil_status = coils_.status();
     t.currents_measured_A = coil_status.measured_A;
+    events_.coilStatus(coil_status);
     checkCoilHealth(coil_status);
 
     // 3. Decide the field.
@@ -468,6 +490,7 @@ const TelemetrySample& LoopCore::steer(const camera::Frame& frame, SteadyTime av
             t.currents_commanded_A = c.currents_A;
             t.field_commanded_mT = c.achieved_lab_mT;
             last_field_mT_ = c.achieved_lab_mT;
+            events_.commanded(c, frame.source_time_s);
         }
     } else {
         commandZero();

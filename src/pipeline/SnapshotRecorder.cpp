@@ -6,15 +6,34 @@
 namespace microsteer::pipeline {
 
 Result<std::unique_ptr<SnapshotRecorder>> SnapshotRecorder::start(
-    record::RecordingSettings recording, const PipelineSettings& settings) {
+    record::RecordingSettings recording, const PipelineSettings& settings,
+    std::shared_ptr<const DeviceEventLog> events, std::uint64_t events_after) {
     recording.backpressure = sourceSetsThePace(settings) ? record::Backpressure::DropVideoFrames
                                                          : record::Backpressure::WaitForRecorder;
     Result<std::unique_ptr<record::Recorder>> recorder =
         record::Recorder::start(recording, toJson(settings));
     if (!recorder)
         return recorder.error();
-    return std::make_unique<SnapshotRecorder>(std::move(recorder.value()),
-                                              recording.annotated_video, recording.backpressure);
+    auto snapshot_recorder = std::make_unique<SnapshotRecorder>(
+        std::move(recorder.value()), recording.annotated_video, recording.backpressure);
+    if (events)
+        snapshot_recorder->events_.emplace(std::move(events), events_after);
+    return snapshot_recorder;
+}
+
+Result<void> SnapshotRecorder::stop() {
+    handOverEvents();
+    return recorder_->stop();
+}
+
+void SnapshotRecorder::handOverEvents() {
+    if (!events_)
+        return;
+    // Nothing new (almost every frame): one atomic load, no allocation.
+    if (events_->log()->lastSequence() == events_->afterSequence())
+        return;
+    const std::vector<DeviceEvent> events = events_->poll();
+    recorder_->addEvents(events);
 }
 
 SnapshotRecorder::SnapshotRecorder(std::unique_ptr<record::Recorder> recorder, bool annotated,
@@ -22,6 +41,7 @@ SnapshotRecorder::SnapshotRecorder(std::unique_ptr<record::Recorder> recorder, b
     : recorder_(std::move(recorder)), annotated_(annotated), backpressure_(backpressure) {}
 
 void SnapshotRecorder::record(const LoopSnapshot& snapshot) {
+    handOverEvents();
     if (!snapshot.frame)
         return;
     record::RecordItem item;

@@ -3,6 +3,7 @@
 add_library(microsteer_record STATIC
   CsvFile.cpp
   CsvTable.cpp
+  EventsCsv.cpp
   HersheyText.cpp
   Libav.cpp
   OverlayPainterCv.cpp

@@ -10,6 +10,7 @@
 #include <system_error>
 #include <thread>
 
+#include "EventsCsv.h"
 #include "FrameIntervalStatistics.h"
 #include "Sidecar.h"
 #include "TelemetryWriter.h"
@@ -82,6 +83,7 @@ class Recorder::Impl {
 
     Result<void> open();
     bool submit(RecordItem&& item);
+    void addEvents(std::span<const DeviceEvent> events);
     RecorderStatus status() const;
     Result<void> stop();
     const std::filesystem::path& stem() const { return stem_; }
@@ -93,6 +95,7 @@ class Recorder::Impl {
     Result<void> startVideos(const camera::Frame& frame);
     std::uint64_t videoFramesOnDisk() const;
     void commitRows(bool final);
+    void writeEvents(std::vector<DeviceEvent>& events, bool failed);
     void checkWorkers();
     void closeVideos();
     void updateBytes();
@@ -109,6 +112,7 @@ class Recorder::Impl {
 
     // Recorder thread only.
     std::optional<TelemetryWriter> telemetry_;
+    std::optional<EventsCsv> events_csv_;
     std::vector<std::unique_ptr<VideoFileWorker>> workers_;
     std::uint64_t next_video_index_{0};
     FrameIntervalStatistics intervals_;
@@ -118,6 +122,10 @@ class Recorder::Impl {
     std::condition_variable wake_;  // the recorder thread: items, progress, stop
     std::condition_variable room_;  // WaitForRecorder submitters: frames left the queue
     std::deque<RecordItem> queue_;
+    std::vector<DeviceEvent> events_queue_;
+    bool events_wanted_{false};  // set before the recorder thread starts, then constant
+    std::uint64_t events_written_{0};
+    std::uint64_t events_dropped_{0};
     bool progress_{false};
     bool recording_{false};
     bool accepting_rows_{true};
@@ -176,6 +184,14 @@ Result<void> Recorder::Impl::open() {
     files_.push_back(withSuffix(stem_, ".json"));
     for (const auto& f : telemetry_->files())
         files_.push_back(f);
+    if (settings_.telemetry_csv) {
+        auto events = EventsCsv::create(stem_, started_);
+        if (!events)
+            return events.error();
+        events_csv_.emplace(std::move(events.value()));
+        events_wanted_ = true;
+        files_.push_back(events_csv_->path());
+    }
     sidecar_.files = files_;
     auto sidecar = SidecarFile::create(withSuffix(stem_, ".json"), sidecar_);
     if (!sidecar)
@@ -248,6 +264,47 @@ bool Recorder::Impl::submit(RecordItem&& item) {
     return video_taken || !has_video_;
 }
 
+void Recorder::Impl::addEvents(std::span<const DeviceEvent> events) {
+    if (events.empty())
+        return;
+    {
+        std::lock_guard lock(mutex_);
+        if (!events_wanted_ || !accepting_rows_ || error_ ||
+            events_queue_.size() + events.size() > kRowQueueCapacity) {
+            events_dropped_ += events.size();
+            return;
+        }
+        events_queue_.insert(events_queue_.end(), events.begin(), events.end());
+        progress_ = true;
+    }
+    wake_.notify_one();
+}
+
+// On the recorder thread: the events handed over since the last batch, committed at once
+// (a few rows a minute: no reason to hold them). A refused write stops the recording as a
+// refused telemetry row does.
+void Recorder::Impl::writeEvents(std::vector<DeviceEvent>& events, bool failed) {
+    if (!events_csv_ || events.empty())
+        return;
+    if (failed) {
+        std::lock_guard lock(mutex_);
+        events_dropped_ += events.size();
+        events.clear();
+        return;
+    }
+    events_csv_->add(events);
+    const Result<void> committed = events_csv_->commit();
+    {
+        std::lock_guard lock(mutex_);
+        events_written_ = events_csv_->rowsWritten();
+        if (!committed)
+            events_dropped_ += events.size();
+    }
+    events.clear();
+    if (!committed)
+        noteFailure(committed.error(), Failure::Hard);
+}
+
 RecorderStatus Recorder::Impl::status() const {
     std::lock_guard lock(mutex_);
     RecorderStatus s;
@@ -257,6 +314,8 @@ RecorderStatus Recorder::Impl::status() const {
     s.frames_dropped = dropped_;
     s.telemetry_rows = rows_;
     s.rows_dropped = rows_dropped_;
+    s.events_written = events_written_;
+    s.events_dropped = events_dropped_;
     s.video_s = video_s_;
     s.waits = waits_;
     s.wait_s_total = wait_s_;
@@ -285,6 +344,7 @@ void Recorder::Impl::noteFailure(const Error& error, Failure kind) {
 void Recorder::Impl::run() {
     while (true) {
         std::deque<RecordItem> batch;
+        std::vector<DeviceEvent> events;
         bool ending = false;
         bool failed = false;
         {
@@ -294,11 +354,13 @@ void Recorder::Impl::run() {
             });
             progress_ = false;
             batch.swap(queue_);
+            events.swap(events_queue_);
             ending = stopping_ || error_.has_value();
             failed = error_.has_value();
         }
         for (RecordItem& item : batch)
             handle(item, /*dispatch=*/!failed);
+        writeEvents(events, failed);
         if (!failed) {
             checkWorkers();
             commitRows(/*final=*/false);
@@ -311,7 +373,7 @@ void Recorder::Impl::run() {
         }
         if (ending) {
             std::lock_guard lock(mutex_);
-            if (queue_.empty()) {
+            if (queue_.empty() && events_queue_.empty()) {
                 accepting_rows_ = false;  // every row submitted so far is in the CSV now
                 break;
             }
@@ -321,6 +383,10 @@ void Recorder::Impl::run() {
     commitRows(/*final=*/true);
     if (auto r = telemetry_->close(); !r)
         noteFailure(r.error(), Failure::Hard);
+    if (events_csv_) {
+        if (auto r = events_csv_->close(); !r)
+            noteFailure(r.error(), Failure::Hard);
+    }
     updateBytes();
 }
 
@@ -487,6 +553,7 @@ void Recorder::Impl::fillSidecarEnd() {
     sidecar_.frames_dropped = dropped_;
     sidecar_.telemetry_rows = rows_;
     sidecar_.rows_dropped = rows_dropped_;
+    sidecar_.events_written = events_written_;
     sidecar_.waits = waits_;
     sidecar_.wait_s_total = wait_s_;
     sidecar_.source_rate = intervals_.get();
@@ -536,6 +603,9 @@ Recorder::Recorder(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 Recorder::~Recorder() = default;
 bool Recorder::submit(RecordItem item) {
     return impl_->submit(std::move(item));
+}
+void Recorder::addEvents(std::span<const DeviceEvent> events) {
+    impl_->addEvents(events);
 }
 RecorderStatus Recorder::status() const {
     return impl_->status();

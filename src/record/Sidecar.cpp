@@ -78,6 +78,7 @@ nlohmann::json statisticsJson(const SidecarContent& c) {
         {"frames_dropped", c.frames_dropped},
         {"telemetry_rows", c.telemetry_rows},
         {"rows_dropped", c.rows_dropped},
+        {"events_written", c.events_written},
         {"waits_for_recorder", c.waits},
         {"wait_s_total", c.wait_s_total},
         {"source_fps_mean",

@@ -56,6 +56,7 @@ struct SidecarContent {
     std::uint64_t frames_dropped{0};
     std::uint64_t telemetry_rows{0};
     std::uint64_t rows_dropped{0};
+    std::uint64_t events_written{0};  // rows of the events CSV
     // WaitForRecorder: how often and how long submit() waited for the encoders.
     std::uint64_t waits{0};
     double wait_s_total{0.0};

@@ -46,6 +46,9 @@ class ClosedLoop {
     void setFrameObserver(std::function<void(const std::shared_ptr<const LoopSnapshot>&)> observer);
 
     const PipelineSettings& settings() const;
+    // The session's device event log (Devices::events, or the loop's own): arm, disarm,
+    // faults, stalls, e-stops, the end of the source. Thread-safe to read at any time.
+    std::shared_ptr<DeviceEventLog> events() const;
 
   private:
     class Impl;

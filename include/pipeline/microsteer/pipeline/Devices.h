@@ -4,12 +4,15 @@
 
 #include <functional>
 #include <memory>
+#include <string>
 
 #include "microsteer/camera/FrameSource.h"
 #include "microsteer/coils/CoilDriver.h"
+#include "microsteer/core/DeviceEventLog.h"
 #include "microsteer/core/ImageToLab.h"
 #include "microsteer/core/Result.h"
 #include "microsteer/pipeline/FrameWatchdog.h"
+#include "microsteer/pipeline/LoopEvents.h"
 #include "microsteer/pipeline/PipelineSettings.h"
 
 namespace microsteer::sim {
@@ -37,6 +40,10 @@ struct Devices {
     // A real source's first frame (already grabbed to learn the image size; the loop still
     // receives it): what the detector settings of a new source are estimated from.
     camera::FramePtr first_frame;
+    // The session's device event log: openDevices logged the opening there, the loop logs
+    // arm, disarm, faults, stalls and stops there. Shared with whoever shows it (the window,
+    // the CLI's --verbose, a recording).
+    std::shared_ptr<DeviceEventLog> events;
 };
 
 // Which device openDevices is busy with: for a progress line ("opening the source …"), and so
@@ -46,9 +53,19 @@ const char* toString(DeviceRole role);  // "simulated world" | "source" | "coils
 // Called on the opening thread just before each device opens.
 using DeviceOpenObserver = std::function<void(DeviceRole role)>;
 
+// A device's label in the event log: "source: sim", "coils: tty:/dev/pts/3", "simulated world".
+std::string deviceLabel(DeviceRole role, const PipelineSettings& settings);
+
 // Opens the camera and the coils the settings name. Errors name the device and what to do.
+// Each opening and its outcome (a failure too) goes into `events` (a new log when null),
+// which the returned Devices::events holds.
 Result<Devices> openDevices(const PipelineSettings& settings);
-Result<Devices> openDevices(const PipelineSettings& settings, const DeviceOpenObserver& observer);
+Result<Devices> openDevices(const PipelineSettings& settings, const DeviceOpenObserver& observer,
+                            std::shared_ptr<DeviceEventLog> events = nullptr);
+
+// What a loop on these devices logs its events through, under their labels; gives `devices` a
+// new log when it has none (devices a test put together by hand).
+LoopEvents loopEventsFor(Devices& devices, const PipelineSettings& settings);
 
 // The frame watchdog a loop on these devices runs: the source's nominal rate, off for the
 // simulated coils (see FrameWatchdog.h).

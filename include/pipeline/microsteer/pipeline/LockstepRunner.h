@@ -28,6 +28,9 @@ class LockstepRunner {
     // Applied before the next frame is processed.
     void post(LoopCommand command);
     void emergencyStop() noexcept;
+    // The run is over: coils to zero (and the event log says so when they were armed). The
+    // telemetry keeps the last frame's state, for the run's summary.
+    void stopCoils() noexcept;
 
     // Asked between the slices of the wait for a frame; true ends the wait (a signal).
     using Interrupted = std::function<bool()>;
@@ -48,6 +51,8 @@ class LockstepRunner {
     void fillSnapshot(LoopSnapshot& out) const;
     const LoopCore& core() const { return core_; }
     Devices& devices() { return devices_; }
+    // The session's device event log (Devices::events, or the runner's own).
+    const std::shared_ptr<DeviceEventLog>& events() const { return devices_.events; }
     std::uint64_t framesProcessed() const { return frames_processed_; }
     // Images the source could not read (a corrupt file in a sequence): skipped, as the
     // threaded loop skips them, and counted with the dropped frames.
@@ -58,6 +63,8 @@ class LockstepRunner {
     Result<camera::FramePtr> waitForFrame(std::chrono::milliseconds timeout,
                                           const Interrupted& interrupted);
     void process(SteadyTime available_at);
+    // The source failed or ended: say so in the event log, under the source's label.
+    void logSourceEnd(const Error& error);
 
     Devices devices_;
     PipelineSettings settings_;
@@ -67,6 +74,7 @@ class LockstepRunner {
     std::uint64_t frames_processed_{0};
     std::uint64_t frames_unreadable_{0};
     std::string last_unreadable_message_;
+    bool coils_stopped_{false};
 };
 
 }  // namespace microsteer::pipeline

@@ -21,6 +21,7 @@
 #include "microsteer/pipeline/FrameWatchdog.h"
 #include "microsteer/pipeline/LatencyWindow.h"
 #include "microsteer/pipeline/LoopCommand.h"
+#include "microsteer/pipeline/LoopEvents.h"
 #include "microsteer/pipeline/LoopFault.h"
 #include "microsteer/pipeline/LoopSnapshot.h"
 #include "microsteer/pipeline/PipelineSettings.h"
@@ -60,6 +61,10 @@ class LoopCore {
 
     // Off the critical path: full detection (at the configured interval), linking, obstacles.
     void observe(const camera::Frame& frame);
+
+    // Where the loop logs its devices' events (the runners set it from Devices::events).
+    void setEvents(LoopEvents events) { events_ = std::move(events); }
+    LoopEvents& events() { return events_; }
 
     void fillSnapshot(LoopSnapshot& out) const;
     const TelemetrySample& telemetry() const { return telemetry_; }
@@ -124,6 +129,7 @@ class LoopCore {
     bool stalled_{false};  // the watchdog has fired and no frame has come since
     bool seen_frame_{false};
     std::optional<LoopFault> fault_;
+    LoopEvents events_;
 };
 
 }  // namespace microsteer::pipeline

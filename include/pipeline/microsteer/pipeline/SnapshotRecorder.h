@@ -9,7 +9,9 @@
 // The CLI's --record/--log and the GUI's record button both use it.
 
 #include <memory>
+#include <optional>
 
+#include "microsteer/core/DeviceEventLog.h"
 #include "microsteer/pipeline/LoopSnapshot.h"
 #include "microsteer/pipeline/OverlayBuilder.h"
 #include "microsteer/pipeline/PipelineSettings.h"
@@ -21,14 +23,20 @@ class SnapshotRecorder {
   public:
     // The sidecar gets `settings` as JSON; the backpressure follows sourceSetsThePace(settings)
     // (whatever `recording` says). Errors name the folder and what is wrong.
-    static Result<std::unique_ptr<SnapshotRecorder>> start(record::RecordingSettings recording,
-                                                           const PipelineSettings& settings);
+    // `events`: the session's device event log; the recording's events CSV gets every event
+    // after sequence `events_after` (0: the whole session so far, as the CLI wants; the
+    // window passes the log's lastSequence(): from the press of the record button).
+    static Result<std::unique_ptr<SnapshotRecorder>> start(
+        record::RecordingSettings recording, const PipelineSettings& settings,
+        std::shared_ptr<const DeviceEventLog> events = nullptr, std::uint64_t events_after = 0);
 
     // Call from the thread that produces snapshots (the loop's frame observer, or the
-    // lockstep loop, which then waits here while the encoders are behind).
+    // lockstep loop, which then waits here while the encoders are behind). Hands the device
+    // events logged since the previous call to the recorder too.
     void record(const LoopSnapshot& snapshot);
     record::RecorderStatus status() const { return recorder_->status(); }
-    Result<void> stop() { return recorder_->stop(); }
+    // The events logged up to now, then the recorder's own stop.
+    Result<void> stop();
     const std::filesystem::path& stem() const { return recorder_->stem(); }
     record::Backpressure backpressure() const { return backpressure_; }
 
@@ -36,10 +44,13 @@ class SnapshotRecorder {
                      record::Backpressure backpressure);
 
   private:
+    void handOverEvents();
+
     std::unique_ptr<record::Recorder> recorder_;
     bool annotated_;
     record::Backpressure backpressure_;
     OverlayStyle style_{};
+    std::optional<DeviceEventCursor> events_;
 };
 
 }  // namespace microsteer::pipeline

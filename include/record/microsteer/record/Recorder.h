@@ -12,8 +12,10 @@
 
 #include <filesystem>
 #include <memory>
+#include <span>
 #include <string>
 
+#include "microsteer/core/DeviceEvent.h"
 #include "microsteer/core/Result.h"
 #include "microsteer/record/RecordItem.h"
 #include "microsteer/record/RecorderStatus.h"
@@ -37,6 +39,10 @@ class Recorder {
     // are lossless_queue_capacity frames behind (at most max_wait, then the recording stops
     // with an error). False when the frame's video was dropped or the recording has stopped.
     bool submit(RecordItem item);
+    // Thread-safe, never blocks for long: device events for <stem>-events.csv (written with
+    // the telemetry when the recording has a telemetry CSV, in the order given; the caller
+    // passes each event once). Events after the recording stopped are counted as dropped.
+    void addEvents(std::span<const DeviceEvent> events);
     // Thread-safe, cheap.
     RecorderStatus status() const;
     // Writes what is queued, closes the videos, rewrites the sidecar with the end statistics.

@@ -25,6 +25,10 @@ struct RecorderStatus {
     std::uint64_t telemetry_rows{0};
     // Rows that could not be kept at all (the recorder fell minutes behind, or stopped).
     std::uint64_t rows_dropped{0};
+    // Device events in the events CSV, and those that could not be kept (handed over after
+    // the recording stopped, or while the disk refused writes).
+    std::uint64_t events_written{0};
+    std::uint64_t events_dropped{0};
     // Presentation time of the last frame on disk in every video file, s.
     double video_s{0.0};
     // Backpressure::WaitForRecorder: how often and how long submit() waited for the encoders.
