@@ -21,6 +21,8 @@ add_library(microsteer_ui STATIC
   ControlPanel.h
   CurrentBars.cpp
   CurrentBars.h
+  EventLogView.cpp
+  EventLogView.h
   FrameImage.cpp
   FrameImage.h
   LoopPort.h

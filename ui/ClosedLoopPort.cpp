@@ -39,11 +39,12 @@ void releaseHere(std::shared_ptr<pipeline::ClosedLoop>& loop) {
 }  // namespace
 
 ClosedLoopPort::ClosedLoopPort(DeviceOpener opener)
-    : opener_(opener ? std::move(opener)
-                     : DeviceOpener([](const pipeline::PipelineSettings& s,
-                                       const pipeline::DeviceOpenObserver& observer) {
-                           return pipeline::openDevices(s, observer);
-                       })) {
+    : opener_(opener
+                  ? std::move(opener)
+                  : DeviceOpener([events = events_](const pipeline::PipelineSettings& s,
+                                                    const pipeline::DeviceOpenObserver& observer) {
+                        return pipeline::openDevices(s, observer, events);
+                    })) {
     worker_ = std::jthread([this](std::stop_token stop) { work(stop); });
 }
 
@@ -317,6 +318,8 @@ void ClosedLoopPort::runRestart(const Job& job) {
     // The loop cannot start without a field commander: refuse bad limits or a bad calibration
     // file here, as the coils' error, before any device is opened.
     if (auto commander = pipeline::makeFieldCommander(s.coils); !commander) {
+        events_->append(pipeline::deviceLabel(pipeline::DeviceRole::Coils, s), "configure",
+                        EventSeverity::Fault, commander.error().message);
         fail(pipeline::DeviceRole::Coils, commander.error().message);
         return;
     }
@@ -360,6 +363,13 @@ void ClosedLoopPort::runRestart(const Job& job) {
 
 std::shared_ptr<pipeline::ClosedLoop> ClosedLoopPort::makeLoop(
     pipeline::Devices devices, const pipeline::PipelineSettings& settings) {
+    // Devices a test opened (or a custom opener) come with their own log: its events join the
+    // session's, in their order, and the loop logs into the session's from here on.
+    if (devices.events && devices.events != events_) {
+        for (const DeviceEvent& e : devices.events->readAfter(0, devices.events->capacity()))
+            events_->append(e);
+    }
+    devices.events = events_;
     auto loop = std::make_shared<pipeline::ClosedLoop>(std::move(devices), settings);
     loop->setFrameObserver(
         [tap = tap_](const std::shared_ptr<const pipeline::LoopSnapshot>& snapshot) {

@@ -60,6 +60,7 @@ class ClosedLoopPort : public LoopPort {
     bool resetSimulatedRobot() override;
     std::string startupReport() const override;
     RecordingTap* recordingTap() override { return tap_.get(); }
+    std::shared_ptr<DeviceEventLog> eventLog() const override { return events_; }
 
     // Blocks until the worker has nothing left to do (tests; the app never waits).
     void waitUntilIdle();
@@ -88,6 +89,9 @@ class ClosedLoopPort : public LoopPort {
     std::shared_ptr<pipeline::ClosedLoop> makeLoop(pipeline::Devices devices,
                                                    const pipeline::PipelineSettings& settings);
 
+    // The session's one event log: every opening (by the default opener), and every loop's
+    // events (a custom opener's log is copied in when its loop starts).
+    const std::shared_ptr<DeviceEventLog> events_{std::make_shared<DeviceEventLog>()};
     const DeviceOpener opener_;
     // Shared with the loop's observer, which may outlive a restart by a frame.
     std::shared_ptr<RecordingTap> tap_{std::make_shared<RecordingTap>()};

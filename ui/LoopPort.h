@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "PortState.h"
+#include "microsteer/core/DeviceEventLog.h"
 #include "microsteer/core/Result.h"
 #include "microsteer/core/Vec2.h"
 #include "microsteer/pipeline/LoopSnapshot.h"
@@ -69,6 +70,9 @@ class LoopPort {
     virtual std::string startupReport() const { return {}; }
     // Where the record button plugs its recorder in; nullptr = this loop cannot record.
     virtual RecordingTap* recordingTap() { return nullptr; }
+    // The session's device event log (View > Event log, and every recording's events CSV):
+    // the same log for the whole session, across restarts; nullptr = this port keeps none.
+    virtual std::shared_ptr<DeviceEventLog> eventLog() const { return nullptr; }
 };
 
 }  // namespace microsteer::ui

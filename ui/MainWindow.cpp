@@ -23,6 +23,7 @@
 #include "CoilsPanel.h"
 #include "ControlPanel.h"
 #include "CurrentBars.h"
+#include "EventLogView.h"
 #include "LastSession.h"
 #include "PlotsPanel.h"
 #include "RecordControl.h"
@@ -334,6 +335,8 @@ void MainWindow::buildViewMenu() {
         for (QDockWidget* d : docks_)
             d->setVisible(!only);
     });
+    view_menu->addAction(event_log_action_);
+    addAction(event_log_action_);
     auto* hint = view_menu->addAction(tr("Show the &first-run hint"));
     connect(hint, &QAction::triggered, this, [this] { view_->setHintVisible(true); });
     QMenu* panels = menuBar()->addMenu(tr("&Panels"));
@@ -438,6 +441,20 @@ void MainWindow::buildDocks() {
     addDockWidget(Qt::RightDockWidgetArea, plots);
     docks_.push_back(plots);
     resizeDocks({robot, control, plots}, {150, 420, 260}, Qt::Vertical);
+
+    // Below the video, hidden until View > Event log; not among docks_ (Video only and the
+    // Panels menu), so it shows only when asked for.
+    event_log_ = new EventLogView(loop_.eventLog(), this);
+    auto* events = new QDockWidget(tr("Event log"), this);
+    events->setObjectName("EventLogDock");
+    events->setWidget(event_log_);
+    addDockWidget(Qt::BottomDockWidgetArea, events);
+    events->hide();
+    event_log_action_ = events->toggleViewAction();
+    event_log_action_->setText(tr("&Event log"));
+    event_log_action_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_E));
+    event_log_action_->setToolTip(
+        tr("Every connect, arm, disarm, fault, limit hit and stop of the devices (Ctrl+E)"));
     resizeDocks({robot}, {kDockColumn_px}, Qt::Horizontal);
 }
 
@@ -482,6 +499,7 @@ void MainWindow::refresh() {
         if (goal_cleared_at_ && shown_->telemetry.frame_time > *goal_cleared_at_)
             goal_cleared_at_.reset();
     }
+    event_log_->poll();
     const PortState port = loop_.state();
     if (port.revision != port_revision_) {
         port_revision_ = port.revision;

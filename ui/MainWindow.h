@@ -34,6 +34,7 @@ class TrackingPanel;
 class RecordControl;
 class SourcePanel;
 class CoilsPanel;
+class EventLogView;
 
 // Fills the overlay scene for a snapshot (buildSnapshotScene in the app; tests may pass none).
 using SceneBuilder =
@@ -60,6 +61,9 @@ class MainWindow : public QMainWindow {
     SourcePanel* sourcePanel() const { return source_; }
     CoilsPanel* coilsPanel() const { return coils_; }
     PlotsPanel* plotsPanel() const { return plots_; }
+    EventLogView* eventLogView() const { return event_log_; }
+    // View > Event log: shows or hides the event log's dock.
+    QAction* eventLogAction() const { return event_log_action_; }
     // What every label says now (the last refresh).
     const LoopStatus& status() const { return status_; }
     // Session > Export / Import without the file dialog; false (and the error strip) on error.
@@ -144,6 +148,8 @@ class MainWindow : public QMainWindow {
     QLabel* robot_label_{nullptr};
     CurrentBars* bars_{nullptr};
     PlotsPanel* plots_{nullptr};
+    EventLogView* event_log_{nullptr};
+    QAction* event_log_action_{nullptr};
     ControlPanel* control_{nullptr};
     TrackingPanel* tracking_{nullptr};
     RecordControl* record_{nullptr};

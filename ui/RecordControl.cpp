@@ -83,7 +83,10 @@ bool RecordControl::start() {
     } else if (snapshot && snapshot->statistics.fps > 0.0) {
         recording.container_fps = snapshot->statistics.fps;
     }
-    auto started = pipeline::SnapshotRecorder::start(recording, settings);
+    // The events CSV holds what happens from this press on.
+    const std::shared_ptr<DeviceEventLog> events = loop_.eventLog();
+    auto started = pipeline::SnapshotRecorder::start(recording, settings, events,
+                                                     events ? events->lastSequence() : 0);
     if (!started) {
         finish(QString::fromStdString(started.error().message));
         return false;

@@ -3,11 +3,15 @@
 // image; a drawn path gets the configured node spacing; Space zeroes the coils within a loop
 // cycle; closing leaves no thread and zero current.
 #include <QAction>
+#include <QClipboard>
 #include <QDir>
 #include <QFile>
+#include <QMenuBar>
 #include <QMouseEvent>
+#include <QPushButton>
 #include <QSettings>
 #include <QStandardPaths>
+#include <QTableView>
 #include <QtTest>
 
 #include <opencv2/core/utility.hpp>
@@ -17,6 +21,7 @@
 #include <mutex>
 
 #include "ClosedLoopPort.h"
+#include "EventLogView.h"
 #include "FakeLoop.h"
 #include "MainWindow.h"
 #include "ScreenshotPath.h"
@@ -285,6 +290,58 @@ class ClosedLoopWindowTest : public QObject {
         QVERIFY(!after->coils.armed);
         QVERIFY(!after->telemetry.armed);
         QVERIFY(!after->telemetry.field_on);
+    }
+
+    // Issue 14.6: View > Event log after an arm shows the arm under the coils' label, newest
+    // at the bottom, and Copy puts the rows on the clipboard.
+    void eventLogShowsTheArm() {
+        QVERIFY(window_->eventLogAction() != nullptr);
+        QVERIFY(window_->eventLogView() != nullptr);
+        QVERIFY(!window_->eventLogView()->isVisible());  // hidden until asked for
+        selectTheRobot();
+        const pipeline::LoopSnapshot& s = *view()->snapshot();
+        const LabVec_um target_um = s.telemetry.robot_um + LabVec_um{30.0, 0.0};
+        const QPointF at = view()->transform().toWidget(s.image_to_lab.toPixels(target_um));
+        sendMouse(view(), QEvent::MouseButtonPress, at, Qt::RightButton, Qt::RightButton);
+        sendMouse(view(), QEvent::MouseButtonRelease, at, Qt::RightButton, Qt::NoButton);
+        QTest::keyClick(window_.get(), Qt::Key_A, Qt::ControlModifier);  // Arm
+        QTRY_VERIFY_WITH_TIMEOUT(view()->snapshot()->telemetry.armed, 5000);
+
+        // View > Event log, as the menu does it.
+        QMenu* view_menu = nullptr;
+        for (QAction* a : window_->menuBar()->actions()) {
+            if (a->text().remove('&') == "View")
+                view_menu = a->menu();
+        }
+        QVERIFY(view_menu != nullptr);
+        QVERIFY(view_menu->actions().contains(window_->eventLogAction()));
+        window_->eventLogAction()->trigger();
+        EventLogView* log = window_->eventLogView();
+        QTRY_VERIFY_WITH_TIMEOUT(log->isVisible(), 2000);
+        const auto hasArm = [&] {
+            window_->refresh();
+            return log->textOf(false).contains("coils: sim\tarm\tarmed");
+        };
+        QTRY_VERIFY_WITH_TIMEOUT(hasArm(), 5000);
+        const QString text = log->textOf(false);
+        QVERIFY2(text.contains("source: sim\topen"), qPrintable(text));
+        QVERIFY2(text.contains("coils: sim\tconnect"), qPrintable(text));
+        // Newest at the bottom: the connect comes before the arm.
+        QVERIFY(text.indexOf("\tconnect\t") < text.indexOf("\tarm\t"));
+        // The table shows it too, in its last rows (it follows the newest event).
+        const QAbstractItemModel* model = log->table()->model();
+        bool arm_in_table = false;
+        for (int r = 0; r < model->rowCount(); ++r) {
+            arm_in_table = arm_in_table || (model->index(r, 4).data().toString() == "arm" &&
+                                            model->index(r, 3).data().toString() == "coils: sim");
+        }
+        QVERIFY(arm_in_table);
+        auto* copy = log->findChild<QPushButton*>("eventLogCopy");
+        QVERIFY(copy != nullptr);
+        copy->click();
+        QVERIFY2(QApplication::clipboard()->text().contains("coils: sim\tarm\tarmed"),
+                 qPrintable(QApplication::clipboard()->text()));
+        window_->grab().save(test::screenshotPath("event-log.png"));
     }
 
     void closingStopsEveryThreadAndZeroesTheCoils() {
