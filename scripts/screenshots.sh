@@ -3,7 +3,7 @@
 #   - the real app (microsteer --screenshot) for the main window and a start-up failure;
 #   - the real window on the real loop and devices, driven by the GUI tests that provoke each
 #     state (WindowTruthTest: stopped, failed Connect, stalled, emergency stop, each plot tab;
-#     ClosedLoopWindowTest: a whole session), which save into $MICROSTEER_SCREENSHOTS.
+#     ClosedLoopWindowTest: a whole session, the event log), which save into $MICROSTEER_SCREENSHOTS.
 #   scripts/screenshots.sh [BUILD_DIR]     (default: build; needs xvfb-run, scripts/deps.sh)
 # Look at every picture after running it: docs/user-guide.md describes what each shows.
 set -euo pipefail
@@ -29,7 +29,7 @@ MICROSTEER_SCREENSHOTS=$out display "$build/tests/gui/gui_window_truth" -silent
 # Clicking the fast-running simulated robot through a real X server can miss: try up to 3 times.
 for attempt in 1 2 3; do
   MICROSTEER_SCREENSHOTS=$out display "$build/tests/gui/gui_closed_loop_window" -silent \
-    sessionThroughTheGuiArrives && break
+    sessionThroughTheGuiArrives eventLogShowsTheArm && break
   [[ $attempt -lt 3 ]] || exit 1
 done
 ls -l "$out"

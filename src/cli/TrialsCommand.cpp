@@ -13,6 +13,7 @@
 
 #include "ArgParser.h"
 #include "Commands.h"
+#include "EventPrinter.h"
 #include "ProgressLine.h"
 #include "microsteer/pipeline/TrialHarness.h"
 
@@ -81,8 +82,8 @@ int trialsCommand(const CommandArgs& args, std::ostream& out, std::ostream& err)
         .option("csv", "FILE", "write one row per trial")
         .flag("json", "print the summary as one JSON object instead of the table")
         .flag("verbose",
-              "one line per trial on stderr as it ends (the progress line on a "
-              "terminal is shown either way)");
+              "one line per trial on stderr as it ends, after its device events (connect, arm, "
+              "limit hits, stop; the progress line on a terminal is shown either way)");
     if (!p.parse(args, out))
         return 0;
 
@@ -150,9 +151,14 @@ int trialsCommand(const CommandArgs& args, std::ostream& out, std::ostream& err)
         std::vector<double> mine;
         for (int i = next++; i < config.trials; i = next++) {
             try {
+                const auto events = verbose ? std::make_shared<DeviceEventLog>() : nullptr;
+                const SteadyTime trial_start = SteadyClock::now();
                 const TrialResult& r = results[static_cast<std::size_t>(i)] =
-                    pipeline::runTrial(config, i, mine);
+                    pipeline::runTrial(config, i, mine, events);
                 if (verbose) {
+                    EventPrinter printer(events, "trial " + std::to_string(i) + ": ", true,
+                                         trial_start);
+                    printer.printNew([&](const std::string& line) { progress.print(line); });
                     std::ostringstream line;
                     line << "trial " << r.index << " (seed " << r.seed
                          << "): " << (r.success ? "success" : "failed: " + r.failure) << ", "

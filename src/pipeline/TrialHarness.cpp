@@ -69,7 +69,8 @@ double distanceToPolyline_um(LabVec_um p, std::span<const LabVec_um> line) {
     return best;
 }
 
-TrialResult runTrial(const TrialConfig& config, int index, std::vector<double>& latencies_ms) {
+TrialResult runTrial(const TrialConfig& config, int index, std::vector<double>& latencies_ms,
+                     std::shared_ptr<DeviceEventLog> events) {
     if (config.speed_um_s <= 0.0)
         throw std::invalid_argument("speed must be positive");
     if (config.fps <= 0.0)
@@ -136,7 +137,7 @@ TrialResult runTrial(const TrialConfig& config, int index, std::vector<double>& 
     }
     world.start_position_um = start;
 
-    Result<Devices> devices = openDevices(settings);
+    Result<Devices> devices = openDevices(settings, {}, std::move(events));
     if (!devices)
         throw std::invalid_argument(devices.error().message);
     LockstepRunner runner(std::move(devices.value()), settings);

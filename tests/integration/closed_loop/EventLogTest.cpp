@@ -252,5 +252,20 @@ TEST(EventLog, AnAmplifierWithASmallerLimitShowsAsALimitHit) {
     EXPECT_EQ(allLines(quiet).find(" event "), std::string::npos) << allLines(quiet);
 }
 
+TEST(EventLog, TrialsVerbosePrintsEachTrialsEventsBeforeItsLine) {
+    ChildProcess cli(MICROSTEER_CLI_PATH,
+                     {"trials", "--trials", "1", "--distance-um", "30", "--verbose"},
+                     ChildProcess::Stderr::IntoLines);
+    const std::optional<int> status = cli.wait(120s);
+    ASSERT_TRUE(status) << "the trials did not finish";
+    const std::string output = allLines(cli);
+    EXPECT_EQ(*status, 0) << output;
+    const std::size_t arm = output.find("trial 0: event ");
+    ASSERT_NE(arm, std::string::npos) << output;
+    EXPECT_NE(output.find("info    coils: sim  arm: armed"), std::string::npos) << output;
+    EXPECT_LT(output.find("info    coils: sim  arm: armed"), output.find("trial 0 (seed 1): "))
+        << output;
+}
+
 }  // namespace
 }  // namespace microsteer::pipeline

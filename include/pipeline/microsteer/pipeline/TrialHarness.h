@@ -4,12 +4,14 @@
 // `microsteer-cli trials` prints the summary; docs/control.md describes the tasks.
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "microsteer/control/ControllerSettings.h"
+#include "microsteer/core/DeviceEventLog.h"
 #include "microsteer/core/Vec2.h"
 
 namespace microsteer::pipeline {
@@ -74,7 +76,9 @@ struct TrialSummary {
 
 // Runs trial `index` (seed = config.seed + index). `latencies_ms` receives every frame's loop
 // latency. Throws std::invalid_argument for an impossible configuration.
-TrialResult runTrial(const TrialConfig& config, int index, std::vector<double>& latencies_ms);
+// `events`: where the trial's devices log (the CLI's trials --verbose); null: a log of its own.
+TrialResult runTrial(const TrialConfig& config, int index, std::vector<double>& latencies_ms,
+                     std::shared_ptr<DeviceEventLog> events = nullptr);
 
 TrialSummary summarize(const TrialConfig& config, std::span<const TrialResult> results,
                        std::span<const double> latencies_ms);
