@@ -31,9 +31,9 @@ Result<EventsCsv> EventsCsv::create(const std::filesystem::path& stem, SteadyTim
     if (!file)
         return file.error();
     EventsCsv csv(std::move(file.value()), start);
+    // Written with the first rows (or at close): a disk that fills later fails a commit of
+    // the running recording, reported as the telemetry's failures are.
     csv.file_.append(kHeader);
-    if (Result<void> r = csv.file_.commit(); !r)
-        return r.error();
     return csv;
 }
 

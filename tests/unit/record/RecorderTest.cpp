@@ -5,8 +5,10 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <thread>
 
@@ -451,6 +453,98 @@ TEST(Recorder, DiskFullOnTheTelemetryStopsTheRecordingAndTheSidecarSaysSo) {
     EXPECT_TRUE(j.at("complete").get<bool>());
     EXPECT_NE(j.at("error").get<std::string>().find("disk is full"), std::string::npos);
     EXPECT_EQ(j.at("statistics").at("telemetry_rows"), 0);
+}
+
+DeviceEvent eventWith(std::string_view operation, std::string_view text) {
+    DeviceEvent e;
+    e.wall_time = WallClock::now();
+    e.steady_time = SteadyClock::now();
+    e.device.assign("coils: tty:/dev/ttyACM0");
+    e.operation.assign(operation);
+    e.severity = EventSeverity::Fault;
+    e.text.assign(text);
+    return e;
+}
+
+std::string readText(const std::filesystem::path& path) {
+    std::ifstream in(path);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// Issue 14.6: the device events go to <stem>-events.csv beside the telemetry, as CSV (texts
+// with commas and quotes quoted), and the status and the sidecar count them.
+TEST(Recorder, DeviceEventsGoToTheEventsCsvBesideTheTelemetry) {
+    TempFolder dir("events");
+    RecordingSettings s;
+    s.folder = dir.path();
+    s.session_name = "run";
+    auto rec = Recorder::start(s, "{}");
+    ASSERT_TRUE(rec) << rec.error().message;
+    std::vector<DeviceEvent> events{
+        eventWith("connect", "amplifier (v1) on /dev/ttyACM0"),
+        eventWith("fault", "flags 0x1 (overcurrent): \"coil 3\", 2.1 A")};
+    events[0].sequence = 1;
+    events[1].sequence = 2;
+    (*rec)->addEvents(events);
+    for (int i = 0; i < 3; ++i)
+        ASSERT_TRUE((*rec)->submit(itemFor(i)));
+    ASSERT_TRUE((*rec)->stop());
+    const RecorderStatus st = (*rec)->status();
+    EXPECT_EQ(st.events_written, 2u);
+    EXPECT_EQ(st.events_dropped, 0u);
+    const std::filesystem::path file = dir.path() / "run-events.csv";
+    EXPECT_NE(std::find(st.files.begin(), st.files.end(), file), st.files.end());
+    const std::string text = readText(file);
+    EXPECT_EQ(text.rfind("sequence,utc,steady_s,since_start_s,device,operation,severity,text,"
+                         "truncated\n1,",
+                         0),
+              0u)
+        << text;
+    EXPECT_NE(
+        text.find(",coils: tty:/dev/ttyACM0,connect,fault,amplifier (v1) on /dev/ttyACM0,0\n"),
+        std::string::npos)
+        << text;
+    EXPECT_NE(text.find("\n2,"), std::string::npos) << text;
+    EXPECT_NE(text.find(",\"flags 0x1 (overcurrent): \"\"coil 3\"\", 2.1 A\",0\n"),
+              std::string::npos)
+        << text;
+    EXPECT_EQ(readJson(dir.path() / "run.json").at("statistics").at("events_written"), 2);
+    // After the stop nothing more is taken, and that is counted.
+    (*rec)->addEvents(events);
+    EXPECT_EQ((*rec)->status().events_dropped, 2u);
+}
+
+// A full disk under the events file stops the recording as a full disk under the telemetry
+// does: the error names the file, the sidecar keeps it, and the events are counted as lost.
+TEST(Recorder, DiskFullOnTheEventsFileStopsTheRecordingAndSaysWhich) {
+    TempFolder dir("eventsfull");
+    std::filesystem::create_symlink("/dev/full", dir.path() / "run-events.csv");
+    RecordingSettings s;
+    s.folder = dir.path();
+    s.session_name = "run";
+    auto rec = Recorder::start(s, "{}");
+    ASSERT_TRUE(rec) << rec.error().message;
+    const std::vector<DeviceEvent> events{eventWith("arm", "armed")};
+    (*rec)->addEvents(events);
+    const auto deadline = SteadyClock::now() + std::chrono::seconds(30);
+    int i = 0;
+    while ((*rec)->status().recording && SteadyClock::now() < deadline) {
+        (void)(*rec)->submit(itemFor(i++));
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    const RecorderStatus st = (*rec)->status();
+    EXPECT_FALSE(st.recording);
+    ASSERT_TRUE(st.last_error);
+    EXPECT_NE(st.last_error->message.find("run-events.csv"), std::string::npos)
+        << st.last_error->message;
+    EXPECT_NE(st.last_error->message.find("disk is full"), std::string::npos)
+        << st.last_error->message;
+    EXPECT_EQ(st.events_written, 0u);
+    EXPECT_EQ(st.events_dropped, 1u);
+    EXPECT_FALSE((*rec)->stop());
+    const auto j = readJson(dir.path() / "run.json");
+    EXPECT_TRUE(j.at("complete").get<bool>());
+    EXPECT_NE(j.at("error").get<std::string>().find("run-events.csv"), std::string::npos);
 }
 
 TEST(Recorder, AVideoTheDiskRefusesStopsTheRecordingAndEveryFileAgrees) {
