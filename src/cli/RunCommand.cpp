@@ -521,10 +521,16 @@ int runCommand(const CommandArgs& args, std::ostream& out, std::ostream& err) {
     // The session's event log: --verbose prints it, a recording stores it (events.csv).
     const auto event_log = std::make_shared<DeviceEventLog>();
     EventPrinter events(event_log, "microsteer-cli run: ", p.given("verbose"));
-    Result<pipeline::Devices> devices = pipeline::openDevices(settings, {}, event_log);
+    // The device being opened, so that a failure names it and what was tried (as the window
+    // does): "coils: tty:/dev/ttyACM0: connect failed: cannot open serial port …".
+    pipeline::DeviceRole opening = pipeline::DeviceRole::Source;
+    Result<pipeline::Devices> devices = pipeline::openDevices(
+        settings, [&](pipeline::DeviceRole role) { opening = role; }, event_log);
     events.printNew(err);
     if (!devices) {
-        err << "microsteer-cli run: " << devices.error().message << "\n";
+        err << "microsteer-cli run: " << pipeline::deviceLabel(opening, settings) << ": "
+            << (opening == pipeline::DeviceRole::Coils ? "connect" : "open")
+            << " failed: " << devices.error().message << "\n";
         return 1;
     }
     out << "source: " << devices.value().camera->describe() << "\n"
