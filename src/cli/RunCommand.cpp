@@ -408,6 +408,23 @@ int runThreaded(pipeline::Devices devices, const pipeline::PipelineSettings& set
     return (failed || recording_failed || !write_error.empty()) ? 1 : 0;
 }
 
+// Opens the devices; a failure names the device and what was tried (as the window does):
+// "coils: tty:/dev/ttyACM0: connect failed: cannot open serial port …".
+Result<pipeline::Devices> openDevicesOrSay(const pipeline::PipelineSettings& settings,
+                                           const std::shared_ptr<DeviceEventLog>& event_log,
+                                           EventPrinter& events, std::ostream& err) {
+    pipeline::DeviceRole opening = pipeline::DeviceRole::Source;
+    Result<pipeline::Devices> devices = pipeline::openDevices(
+        settings, [&](pipeline::DeviceRole role) { opening = role; }, event_log);
+    events.printNew(err);
+    if (!devices) {
+        err << "microsteer-cli run: " << pipeline::deviceLabel(opening, settings) << ": "
+            << (opening == pipeline::DeviceRole::Coils ? "connect" : "open")
+            << " failed: " << devices.error().message << "\n";
+    }
+    return devices;
+}
+
 }  // namespace
 
 int runCommand(const CommandArgs& args, std::ostream& out, std::ostream& err) {
@@ -521,18 +538,9 @@ int runCommand(const CommandArgs& args, std::ostream& out, std::ostream& err) {
     // The session's event log: --verbose prints it, a recording stores it (events.csv).
     const auto event_log = std::make_shared<DeviceEventLog>();
     EventPrinter events(event_log, "microsteer-cli run: ", p.given("verbose"));
-    // The device being opened, so that a failure names it and what was tried (as the window
-    // does): "coils: tty:/dev/ttyACM0: connect failed: cannot open serial port …".
-    pipeline::DeviceRole opening = pipeline::DeviceRole::Source;
-    Result<pipeline::Devices> devices = pipeline::openDevices(
-        settings, [&](pipeline::DeviceRole role) { opening = role; }, event_log);
-    events.printNew(err);
-    if (!devices) {
-        err << "microsteer-cli run: " << pipeline::deviceLabel(opening, settings) << ": "
-            << (opening == pipeline::DeviceRole::Coils ? "connect" : "open")
-            << " failed: " << devices.error().message << "\n";
+    Result<pipeline::Devices> devices = openDevicesOrSay(settings, event_log, events, err);
+    if (!devices)
         return 1;
-    }
     out << "source: " << devices.value().camera->describe() << "\n"
         << "coils: " << devices.value().coils->describe() << "\n";
     // A source without detector settings chosen for it starts with settings estimated from its

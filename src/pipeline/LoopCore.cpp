@@ -233,11 +233,14 @@ void LoopCore::shutdown() noexcept {
 void LoopCore::disarmBecause(FieldOffReason reason) noexcept {
     coils_.safeStop();
     if (armed_) {
-        const std::string_view why = toString(reason);
+        // NotArmed here is the loop's own end (shutdown without a fault).
+        const bool ended = reason == FieldOffReason::NotArmed;
+        const std::string_view why =
+            ended ? std::string_view("the loop stopped") : toString(reason);
         std::array<char, 96> text{};
         std::snprintf(text.data(), text.size(), "coils at zero and disarmed (%.*s)",
                       static_cast<int>(why.size()), why.data());
-        events_.coils("disarm", EventSeverity::Warning, text.data());
+        events_.coils("disarm", ended ? EventSeverity::Info : EventSeverity::Warning, text.data());
     }
     events_.fieldOff();
     armed_ = false;

@@ -323,3 +323,66 @@ TEST(FrameWatchdog, ASourceWithoutANominalRateGetsFiveOfItsLongestRecentInterval
 
 }  // namespace
 }  // namespace microsteer::pipeline
+
+namespace microsteer::pipeline {
+namespace {
+
+std::string eventsText(const DeviceEventLog& log) {
+    std::string text;
+    for (const DeviceEvent& e : log.readAfter(0, 1000)) {
+        text += std::string(e.device.view()) + " | " + std::string(e.operation.view()) + " | " +
+                std::string(toString(e.severity)) + " | " + std::string(e.text.view()) + "\n";
+    }
+    return text;
+}
+
+// Issue 14.6: the loop logs its transitions once each, under its devices' labels: the frame
+// watchdog's stop, fault flags appearing and clearing (not once a frame), a refused arm.
+TEST_F(LoopCoreSafety, TheEventLogGetsTheStallTheFaultFlagsAndARefusedArm) {
+    const auto log = std::make_shared<DeviceEventLog>();
+    core->setEvents(LoopEvents(log, "coils: test", "source: test"));
+    selectTargetAndArm();
+    const SteadyTime t0 = SteadyClock::now();
+    for (int i = 0; i < 5; ++i)
+        core->steer(*nextFrame(), t0);
+    EXPECT_TRUE(core->waitingForFrame(t0 + std::chrono::milliseconds(250)));
+    for (int i = 0; i < 3; ++i)
+        step(nextFrame());
+    coils.fault_flags = static_cast<std::uint32_t>(coils::CoilFault::Overcurrent);
+    for (int i = 0; i < 5; ++i)
+        step(nextFrame());
+    coils.fault_flags = 0;
+    for (int i = 0; i < 5; ++i)
+        step(nextFrame());
+    coils.refuse_arm = true;
+    step(nextFrame(), {Arm{}});
+
+    const std::string text = eventsText(*log);
+    const auto at = [&](std::string_view needle) { return text.find(needle); };
+    const std::size_t arm = at("coils: test | arm | info | armed\n");
+    const std::size_t disarm =
+        at("coils: test | disarm | warning | coils at zero and disarmed "
+           "(camera stalled)\n");
+    const std::size_t watchdog = at("source: test | frame watchdog | fault | camera stalled: ");
+    const std::size_t latched = at("loop | fault latched | fault | camera stalled: ");
+    const std::size_t fault =
+        at("coils: test | fault | fault | flags 0x1 (overcurrent): "
+           "overcurrent on coil 3\n");
+    const std::size_t cleared =
+        at("coils: test | fault cleared | info | fault flags cleared "
+           "(were 0x1)\n");
+    const std::size_t refused = at("coils: test | arm | fault | cannot arm the coils: refused\n");
+    for (std::size_t p : {arm, disarm, watchdog, latched, fault, cleared, refused})
+        ASSERT_NE(p, std::string::npos) << text;
+    EXPECT_LT(arm, disarm) << text;
+    EXPECT_LT(disarm, watchdog) << text;
+    EXPECT_LT(watchdog, latched) << text;
+    EXPECT_LT(latched, fault) << text;
+    EXPECT_LT(fault, cleared) << text;
+    EXPECT_LT(cleared, refused) << text;
+    // Five frames with the flag set are one event, not five.
+    EXPECT_EQ(text.find("coils: test | fault | fault |", fault + 1), std::string::npos) << text;
+}
+
+}  // namespace
+}  // namespace microsteer::pipeline
