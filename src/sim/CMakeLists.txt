@@ -1,6 +1,7 @@
 # sim: the simulated world, its microscope (a FrameSource) and its coils (a CoilDriver).
 add_library(microsteer_sim STATIC
   SimulationSettings.cpp
+  CameraMount.cpp
   World.cpp
   BrightFieldRenderer.cpp
   SimulatedMicroscope.cpp

@@ -22,6 +22,7 @@ SimulatedMicroscope::SimulatedMicroscope(std::shared_ptr<World> world,
     : world_(std::move(world))
     , settings_((settings.validate(), settings))
     , frame_period_s_(1.0 / settings_.fps)
+    , mount_(settings_.cameraMount())
     , renderer_(settings_)
     , fault_rng_(deriveSeed(settings_.seed, SeedStream::Camera)) {
     mono_pool_.reserve(kPoolCapacity);
@@ -31,8 +32,26 @@ SimulatedMicroscope::SimulatedMicroscope(std::shared_ptr<World> world,
 std::string SimulatedMicroscope::describe() const {
     std::ostringstream s;
     s << "simulated microscope (" << settings_.width_px << "x" << settings_.height_px << " @ "
-      << settings_.fps << " fps, seed " << settings_.seed << ")";
+      << settings_.fps << " fps, seed " << settings_.seed;
+    if (!mount_.identity()) {
+        s << ", camera turned " << settings_.camera_rotation_deg << " deg"
+          << (settings_.camera_mirror ? " and mirrored" : "");
+    }
+    s << ")";
     return s.str();
+}
+
+void SimulatedMicroscope::seenThroughTheMount(GroundTruth& truth) const {
+    if (mount_.identity())
+        return;
+    mount_.toCamera(truth);
+    const ImageToLab geometry = settings_.imageToLab();
+    const double w = settings_.width_px;
+    const double h = settings_.height_px;
+    for (ParticleTruth& p : truth.particles) {
+        const PixelVec px = geometry.toPixels(p.position_um);
+        p.in_view = px.x >= -0.5 && px.x < w - 0.5 && px.y >= -0.5 && px.y < h - 0.5;
+    }
 }
 
 cv::Mat SimulatedMicroscope::acquireBuffer(std::vector<cv::Mat>& pool, int type) {
@@ -96,6 +115,7 @@ Result<camera::FramePtr> SimulatedMicroscope::grab(std::chrono::milliseconds tim
         frame->sequence = sequence;
         frame->ground_truth.emplace();
         world_->groundTruth(*frame->ground_truth);
+        seenThroughTheMount(*frame->ground_truth);
         frame->source_time_s = frame->ground_truth->time_s;
         cv::Mat mono = acquireBuffer(mono_pool_, CV_8UC1);
         renderer_.render(*frame->ground_truth, mono);

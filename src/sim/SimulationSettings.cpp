@@ -30,6 +30,12 @@ bool isProbability(double p) {
 
 }  // namespace
 
+CameraMount SimulationSettings::cameraMount() const {
+    const LabVec_um centre =
+        imageToLab().toLab(PixelVec{(width_px - 1) / 2.0, (height_px - 1) / 2.0});
+    return CameraMount(camera_rotation_deg, camera_mirror, centre);
+}
+
 void SimulationSettings::validate() const {
     require(width_px >= 16 && height_px >= 16 && width_px <= 16384 && height_px <= 16384,
             "image size must be between 16 and 16384 px per side");
@@ -42,6 +48,8 @@ void SimulationSettings::validate() const {
     require(vignetting >= 0.0 && vignetting < 1.0, "vignetting must be in [0, 1)");
     require(std::abs(illumination_gradient) < 1.0, "illumination_gradient must be in (-1, 1)");
     require(std::isfinite(defocus_um), "defocus_um must be finite");
+    require(std::isfinite(camera_rotation_deg) && std::abs(camera_rotation_deg) <= 360.0,
+            "camera_rotation_deg must be in [-360, 360]");
     require(cap_contrast >= 0.0 && cap_contrast < 1.0, "cap_contrast must be in [0, 1)");
     require(isProbability(drop_frame_probability) && drop_frame_probability < 1.0,
             "drop_frame_probability must be in [0, 1)");

@@ -99,6 +99,9 @@ void simulationFields(V& v, S& s) {
     v("measured_current_noise_A", s.measured_current_noise_A, SettingRange{0.0, 1.0, "A"});
     v("overcurrent_fault_at_s", s.overcurrent_fault_at_s, SettingRange{0.0, 1e6, "s"});
     v("seed", s.seed, SettingRange{0.0, 18446744073709551615.0, ""});
+    // The camera turned and mirrored against the coil axes (sim/CameraMount.h).
+    v("camera_rotation_deg", s.camera_rotation_deg, SettingRange{-360.0, 360.0, "deg"});
+    v("camera_mirror", s.camera_mirror);
 }
 
 template <class V, class S>

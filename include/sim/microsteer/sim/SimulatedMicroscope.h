@@ -7,6 +7,10 @@
 // Otherwise frames come as fast as the CPU allows. Fault knobs: dropped frames (a gap in the
 // sequence) and late frames (arrival_time - capture_time = late_by).
 //
+// The world is seen through the camera's mount (SimulationSettings::cameraMount): the image
+// and the ground truth with it are in the camera's lab frame, turned and mirrored against the
+// world's coil axes as configured.
+//
 // Frame buffers come from a small pool: a buffer is reused only when no frame holding it is
 // alive any more (OpenCV's reference count is 1), so published frames stay immutable and the
 // steady state allocates no image memory.
@@ -43,10 +47,13 @@ class SimulatedMicroscope final : public camera::FrameSource {
 
   private:
     cv::Mat acquireBuffer(std::vector<cv::Mat>& pool, int type);
+    // The world's ground truth (coil axes) as this camera sees it.
+    void seenThroughTheMount(GroundTruth& truth) const;
 
     std::shared_ptr<World> world_;
     const SimulationSettings settings_;
     const double frame_period_s_;
+    const CameraMount mount_;
     BrightFieldRenderer renderer_;
     std::mt19937_64 fault_rng_;
     std::uniform_real_distribution<double> unit_{0.0, 1.0};

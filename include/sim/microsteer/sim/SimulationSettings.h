@@ -9,6 +9,7 @@
 #include "microsteer/core/Coils.h"
 #include "microsteer/core/ImageToLab.h"
 #include "microsteer/core/Vec2.h"
+#include "microsteer/sim/CameraMount.h"
 
 namespace microsteer::sim {
 
@@ -39,6 +40,13 @@ struct SimulationSettings {
     // Realtime: grab() paces frames at fps on the steady clock (the GUI). Otherwise frames
     // come as fast as the CPU allows (tests, trials, benchmarks).
     bool realtime{false};
+    // How the camera is mounted against the coil axes (sim/CameraMount.h): the image turned
+    // counter-clockwise by camera_rotation_deg about the centre of the view and, when
+    // camera_mirror is set, mirrored. The world (field, positions, headings) stays in the
+    // coil axes; the frame that undoes the mount is coils.camera_rotation_deg/camera_mirror
+    // with the same two values (what calibrate-frame finds).
+    double camera_rotation_deg{0.0};
+    bool camera_mirror{false};
 
     // ---- faults of the camera ----------------------------------------------------------
     double drop_frame_probability{0.0};  // a frame is lost: its sequence number is skipped
@@ -55,7 +63,9 @@ struct SimulationSettings {
     // A deterministic trend of the offset (e.g. a slowly magnetised cap), added to the walk.
     double offset_steady_drift_deg_per_min{0.0};
     double intrinsic_turn_rate_deg_s{6.0};       // omega0: curved paths without field
-    std::optional<LabVec_um> start_position_um;  // default: centre of the view
+    // Default: centre of the view. In the world's (coil) axes, which are the image's unless
+    // the camera is turned or mirrored.
+    std::optional<LabVec_um> start_position_um;
     double start_heading_deg{0.0};               // lab frame, counter-clockwise from +x
     double bead_radius_um{2.35};                 // 4.7 um Janus beads
 
@@ -94,6 +104,8 @@ struct SimulationSettings {
 
     // The conversion every part must use for this image geometry.
     ImageToLab imageToLab() const { return ImageToLab(um_per_px, height_px); }
+    // The camera's mount about the centre of the view (identity by default).
+    CameraMount cameraMount() const;
     // Throws std::invalid_argument naming the first bad knob (start-up only).
     void validate() const;
 };
