@@ -22,6 +22,7 @@ add_library(microsteer_coils_model STATIC
   ActuationModel.cpp
   CalibrationFit.cpp
   CameraToCoilFrame.cpp
+  CameraFrameFit.cpp
   CurrentLimiter.cpp
   CurrentLimits.cpp
   FieldCommander.cpp

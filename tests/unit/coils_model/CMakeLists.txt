@@ -7,6 +7,7 @@ microsteer_add_gtest(microsteer_coils_model_tests
     CurrentLimiterTest.cpp
     SlewRateLimiterTest.cpp
     CameraToCoilFrameTest.cpp
+    CameraFrameFitTest.cpp
     FieldCommanderTest.cpp
     CalibrationFitTest.cpp
     CalibrateCoilsCommandTest.cpp
