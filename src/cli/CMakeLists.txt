@@ -14,6 +14,7 @@ add_executable(microsteer-cli
   SettingsTableCommand.cpp
   TrialsCommand.cpp
   CalibrateCoilsCommand.cpp
+  CalibrateFrameCommand.cpp
 )
 target_link_libraries(microsteer-cli PRIVATE microsteer_pipeline)
 target_link_libraries(microsteer-cli PRIVATE microsteer_vision opencv_imgcodecs opencv_videoio)

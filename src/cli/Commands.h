@@ -16,6 +16,7 @@ int detectCommand(const CommandArgs& args, std::ostream& out, std::ostream& err)
 int runCommand(const CommandArgs& args, std::ostream& out, std::ostream& err);
 int trialsCommand(const CommandArgs& args, std::ostream& out, std::ostream& err);
 int calibrateCoilsCommand(const CommandArgs& args, std::ostream& out, std::ostream& err);
+int calibrateFrameCommand(const CommandArgs& args, std::ostream& out, std::ostream& err);
 
 int listDevicesCommand(const CommandArgs& args, std::ostream& out, std::ostream& err);
 int analyzeCommand(const CommandArgs& args, std::ostream& out, std::ostream& err);

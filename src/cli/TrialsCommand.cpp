@@ -55,6 +55,13 @@ void writeCsv(const std::string& path, const std::vector<TrialResult>& results) 
         throw std::runtime_error("--csv '" + path + "': write failed (disk full?)");
 }
 
+// What calibrate-frame should find in a simulated trial: the camera's rotation plus the
+// robot's offset in the world's axes (the frame's ground truth reverses it behind a mirror).
+double expectedRotation_deg(const TrialConfig& config, const TrialResult& r) {
+    const double offset_deg = config.camera_mirror ? -r.true_offset_deg : r.true_offset_deg;
+    return std::remainder(config.camera_rotation_deg + offset_deg, 360.0);
+}
+
 }  // namespace
 
 int trialsCommand(const CommandArgs& args, std::ostream& out, std::ostream& err) {
@@ -77,6 +84,11 @@ int trialsCommand(const CommandArgs& args, std::ostream& out, std::ostream& err)
         .option("latency-ms", "L", "extra actuation latency of the coils", "0")
         .option("distractors", "M", "other particles in view", "6")
         .option("distance-um", "R", "target task: distance to the target", "150")
+        .option("camera-rotation-deg", "A",
+                "the simulated camera turned by A deg against the coils (simulation.md)", "0")
+        .flag("camera-mirror", "the simulated camera's image is mirrored against the coils")
+        .flag("calibrate-frame",
+              "run calibrate-frame first in each trial and steer with the frame it finds")
         .option("jobs", "J", "trials run in parallel", "1")
         .option("csv", "FILE", "write one row per trial")
         .flag("json", "print the summary as one JSON object instead of the table")
@@ -132,6 +144,11 @@ int trialsCommand(const CommandArgs& args, std::ostream& out, std::ostream& err)
         throw UsageError("trials: --distractors must be in 0..200");
     config.distractors = static_cast<int>(distractors);
     config.distance_um = positive("distance-um");
+    config.camera_rotation_deg = p.getDouble("camera-rotation-deg");
+    if (!(std::abs(config.camera_rotation_deg) <= 360.0))
+        throw UsageError("trials: --camera-rotation-deg must be in -360..360");
+    config.camera_mirror = p.given("camera-mirror");
+    config.calibrate_frame = p.given("calibrate-frame");
     const long long jobs = p.getInt("jobs");
     if (jobs < 1 || jobs > 64)
         throw UsageError("trials: --jobs must be in 1..64");
@@ -197,6 +214,7 @@ int trialsCommand(const CommandArgs& args, std::ostream& out, std::ostream& err)
         j["path_completion_s_median"] = orNull(s.path_completion_s_median);
         j["latency_ms_median"] = s.latency_ms_median;
         j["latency_ms_p99"] = s.latency_ms_p99;
+        j["stopped_by_handedness_check"] = s.stopped_by_handedness_check;
         out << j.dump() << "\n";
         return 0;
     }
@@ -210,8 +228,16 @@ int trialsCommand(const CommandArgs& args, std::ostream& out, std::ostream& err)
         << std::setw(34) << "path completion s, median" << cell(s.path_completion_s_median, 1)
         << "\n"
         << std::setw(34) << "loop latency ms, median" << cell(s.latency_ms_median, 3) << "\n"
-        << std::setw(34) << "loop latency ms, p99" << cell(s.latency_ms_p99, 3) << "\n";
+        << std::setw(34) << "loop latency ms, p99" << cell(s.latency_ms_p99, 3) << "\n"
+        << std::setw(34) << "stopped by the handedness check" << s.stopped_by_handedness_check
+        << "\n";
     for (const TrialResult& r : results) {
+        if (config.calibrate_frame && r.failure.rfind("calibrate-frame", 0) != 0)
+            out << "  trial " << r.index << ": calibrate-frame found " << std::fixed
+                << std::setprecision(1) << r.calibrated_rotation_deg << " deg"
+                << (r.calibrated_mirror ? ", mirrored" : "") << ", residual "
+                << r.calibration_residual_deg << " deg (truth: rotation + robot offset "
+                << expectedRotation_deg(config, r) << " deg)\n";
         if (!r.success)
             out << "  trial " << r.index << " (seed " << r.seed << "): " << r.failure << "\n";
     }

@@ -19,7 +19,7 @@ struct Command {
 };
 
 // Add a line here for every command of Commands.h.
-constexpr std::array<Command, 7> kCommands{{
+constexpr std::array<Command, 8> kCommands{{
     {"detect", "find and link particles in a video or image sequence (CSV out)",
      microsteer::cli::detectCommand},
     {"run", "run the closed loop headless on a source and coils; print statistics",
@@ -28,6 +28,9 @@ constexpr std::array<Command, 7> kCommands{{
      microsteer::cli::trialsCommand},
     {"calibrate-coils", "fit the coil actuation matrix from Hall-probe measurements (CSV -> JSON)",
      microsteer::cli::calibrateCoilsCommand},
+    {"calibrate-frame",
+     "find the camera-to-coil rotation and mirror from the robot's motion (writes settings)",
+     microsteer::cli::calibrateFrameCommand},
     {"list-devices", "list serial ports and USB devices (VID:PID, strings) usable as coils",
      microsteer::cli::listDevicesCommand},
     {"analyze", "metrics of a recorded run from its telemetry CSV; --plot writes a PNG",

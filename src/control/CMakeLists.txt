@@ -3,6 +3,7 @@ add_library(microsteer_control STATIC
   AdaptiveController.cpp
   ControllerSettings.cpp
   GoalCheck.cpp
+  HandednessCheck.cpp
   OffsetEstimator.cpp
   PaperAsCodedController.cpp
   PaperController.cpp

@@ -8,6 +8,8 @@ add_library(microsteer_pipeline STATIC
   FrameWatchdog.cpp
   LockstepRunner.cpp
   LoopCore.cpp
+  LoopCoreCameraFrame.cpp
+  FrameCalibration.cpp
   OverlayBuilder.cpp
   PacedFrameSource.cpp
   PathFile.cpp

@@ -141,6 +141,7 @@ void LoopCore::handle(const LoopCommand& command, const camera::Frame& current_f
                        }
                        armed_ = true;
                        disarmed_because_ = FieldOffReason::NotArmed;
+                       handedness_.reset();
                        last_command_source_time_s_.reset();
                        // Arming is the explicit acknowledgement of the fault. A camera still
                        // stalled fails again at the watchdog's next look.
@@ -164,6 +165,9 @@ void LoopCore::handle(const LoopCommand& command, const camera::Frame& current_f
                        applyTrackingSettings(tracking);
                    },
                    [&](const UpdateTrackingSettings& c) { applyTrackingSettings(c.settings); },
+                   [&](const CalibrateFrame& c) { startCalibration(c.settings); },
+                   [&](const CancelFrameCalibration&) { endCalibration("cancelled"); },
+                   [&](const SetCameraToCoilFrame& c) { setCameraToCoilFrame(c); },
                },
                command);
 }
@@ -404,7 +408,15 @@ const TelemetrySample& LoopCore::steer(const camera::Frame& frame, SteadyTime av
     FieldOffReason reason = FieldOffReason::None;
     control::ControlOutput out{};
     const bool have_robot = tracked || update.status == vision::TrackStatus::Coasting;
-    if (have_robot && has_goal_) {
+    // calibrate-frame, while it runs, decides the field instead of the controller.
+    bool calibration = calibrating();
+    if (calibration) {
+        out = calibrationStep(frame.source_time_s, update);
+        calibration = calibrating();
+    }
+    if (calibration) {
+        // (the calibration's telemetry is filled in by calibrationStep)
+    } else if (have_robot && has_goal_) {
         control::ControlInput in;
         in.time_s = frame.source_time_s;
         in.robot_position_um = t.robot_um;
@@ -443,12 +455,16 @@ const TelemetrySample& LoopCore::steer(const camera::Frame& frame, SteadyTime av
         reason = FieldOffReason::NoSelection;
     else if (update.status == vision::TrackStatus::Lost)
         reason = FieldOffReason::TrackLost;
-    else if (!has_goal_)
+    else if (!has_goal_ && !calibration)
         reason = FieldOffReason::NoGoal;
-    else if (goal_done_)
+    else if (goal_done_ && !calibration)
         reason = FieldOffReason::GoalDone;
     else if (!out.field_on)
         reason = FieldOffReason::TrackCoasting;
+
+    if (calibration && reason != FieldOffReason::None && reason != FieldOffReason::TrackCoasting) {
+        endCalibration("the field went off (" + std::string(toString(reason)) + ")");
+    }
 
     // 4. Command the coils.
     // The slew limit counts the source's time between commands, not the wall clock: in
@@ -472,6 +488,7 @@ const TelemetrySample& LoopCore::steer(const camera::Frame& frame, SteadyTime av
     } else {
         commandZero();
     }
+    reason = watchHandedness(frame.source_time_s, tracked, reason);
     last_command_source_time_s_ = frame.source_time_s;
     t.armed = armed_;
     t.field_on = reason == FieldOffReason::None;
@@ -545,6 +562,7 @@ void LoopCore::fillSnapshot(LoopSnapshot& s) const {
     s.statistics.fps = frame_rate_.fps();
     s.message = message_;
     s.fault = fault_;
+    s.frame_calibration = calibration_status_;
 }
 
 }  // namespace microsteer::pipeline

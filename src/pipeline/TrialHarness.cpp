@@ -53,6 +53,41 @@ double polylineLength_um(std::span<const LabVec_um> line) {
     return length;
 }
 
+// calibrate-frame with the selected robot, then its frame applied: what a user does first at
+// a microscope whose camera is turned or mirrored. Returns why it failed, empty on success.
+std::string calibrateFrameFirst(LockstepRunner& runner, const PipelineSettings& settings,
+                                TrialResult& result) {
+    FrameCalibrationSettings calibration;
+    calibration.field_magnitude_mT = settings.control.field_magnitude_mT;
+    runner.post(Arm{});
+    runner.post(CalibrateFrame{calibration});
+    const double limit_s =
+        2.0 * calibration.headings * (calibration.settle_s + calibration.measure_s);
+    const double t0 = runner.lastFrame()->source_time_s;
+    while (true) {
+        if (Result<void> r = runner.step(); !r)
+            return "calibrate-frame: " + r.error().message;
+        ++result.frames;
+        if (runner.core().fault())
+            return "calibrate-frame: " + runner.core().fault()->message;
+        const auto& status = runner.core().frameCalibration();
+        if (status && !status->running) {
+            if (!status->fit)
+                return "calibrate-frame: " + status->failure;
+            if (!status->fit->confident)
+                return "calibrate-frame: " + status->fit->verdict;
+            result.calibrated_rotation_deg = status->fit->frame.rotation_deg();
+            result.calibrated_mirror = status->fit->frame.mirrored();
+            result.calibration_residual_deg = status->fit->residual_rms_deg;
+            runner.post(
+                SetCameraToCoilFrame{result.calibrated_rotation_deg, result.calibrated_mirror});
+            return {};
+        }
+        if (runner.lastFrame()->source_time_s - t0 > limit_s)
+            return "calibrate-frame: no result in time";
+    }
+}
+
 }  // namespace
 
 double distanceToPolyline_um(LabVec_um p, std::span<const LabVec_um> line) {
@@ -97,6 +132,8 @@ TrialResult runTrial(const TrialConfig& config, int index, std::vector<double>& 
     world.distractor_count = config.distractors;
     world.realtime = false;
     world.start_heading_deg = radToDeg(angle(rng));
+    world.camera_rotation_deg = config.camera_rotation_deg;
+    world.camera_mirror = config.camera_mirror;
     const ImageToLab image_to_lab = world.imageToLab();
     const LabVec_um centre =
         image_to_lab.toLab(PixelVec{(config.width_px - 1) / 2.0, (config.height_px - 1) / 2.0});
@@ -134,7 +171,8 @@ TrialResult runTrial(const TrialConfig& config, int index, std::vector<double>& 
         target = drawn_path.back();
         result.straight_line_s = polylineLength_um(drawn_path) / config.speed_um_s;
     }
-    world.start_position_um = start;
+    // The task is drawn in the image; the world places the robot in the coil axes.
+    world.start_position_um = world.cameraMount().toWorld(start);
 
     Result<Devices> devices = openDevices(settings);
     if (!devices)
@@ -151,6 +189,17 @@ TrialResult runTrial(const TrialConfig& config, int index, std::vector<double>& 
     const double diameter_px = image_to_lab.toPixels(2.0 * world.bead_radius_um);
     runner.post(SelectRobotAt{image_to_lab.toPixels(truth0.particles.front().position_um),
                               2.0 * diameter_px});
+    if (config.calibrate_frame) {
+        if (std::string failed = calibrateFrameFirst(runner, settings, result); !failed.empty()) {
+            result.failure = failed;
+            return result;
+        }
+        // The clock starts now, from where the calibration left the robot.
+        if (config.task == TrialTask::Target)
+            result.straight_line_s =
+                (runner.lastFrame()->ground_truth->particles.front().position_um - target).norm() /
+                config.speed_um_s;
+    }
     runner.post(Arm{});
     if (config.task == TrialTask::Target)
         runner.post(SetTarget{target});
@@ -175,6 +224,11 @@ TrialResult runTrial(const TrialConfig& config, int index, std::vector<double>& 
         const LabVec_um robot = runner.lastFrame()->ground_truth->particles.front().position_um;
         const double to_target = (robot - target).norm();
 
+        if (const auto& fault = runner.core().fault()) {
+            result.stopped_by = std::string(toString(fault->reason));
+            result.failure = "stopped: " + result.stopped_by;
+            break;
+        }
         if (t.track_state == RobotTrackState::Lost) {
             result.failure = "the tracker lost the robot";
             break;
@@ -230,6 +284,8 @@ TrialSummary summarize(const TrialConfig& config, std::span<const TrialResult> r
     for (const TrialResult& r : results) {
         squared += r.path_squared_error_sum_um2;
         samples += r.path_samples;
+        if (r.stopped_by == toString(FieldOffReason::WrongHandedness))
+            ++s.stopped_by_handedness_check;
         if (!r.success)
             continue;
         ++successes;

@@ -113,6 +113,11 @@ struct ControllerSettings {
     // A gap in valid positions longer than this restarts the velocity history.
     double max_track_gap_s{0.5};
 
+    // --- safety ---
+    // Stop (coils to zero, fault) when the robot keeps turning against the field's turn: a
+    // mirrored camera the camera-to-coil frame does not know (control/HandednessCheck.h).
+    bool handedness_check{true};
+
     // The defaults for a mode: both paper modes use Algorithm 2 (node by node) and no latency
     // compensation, as published (and as the lab's run_orient does); Adaptive uses pure
     // pursuit.

@@ -22,9 +22,10 @@ enum class FieldOffReason : std::uint8_t {
     TrackLost,
     CoilFault,
     EmergencyStop,
-    GoalDone,       // path finished with "stop at the end"
-    CameraStalled,  // no new frame within the frame watchdog's deadline; arm again to go on
-    LoopFailed,     // something on the loop thread failed; the coils were zeroed first
+    GoalDone,         // path finished with "stop at the end"
+    CameraStalled,    // no new frame within the frame watchdog's deadline; arm again to go on
+    LoopFailed,       // something on the loop thread failed; the coils were zeroed first
+    WrongHandedness,  // the robot turns against the field: run calibrate-frame, arm again
 };
 
 // The selected robot's tracking state in this frame.

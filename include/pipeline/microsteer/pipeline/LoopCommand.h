@@ -9,6 +9,7 @@
 
 #include "microsteer/control/ControllerSettings.h"
 #include "microsteer/core/Vec2.h"
+#include "microsteer/pipeline/FrameCalibration.h"
 #include "microsteer/pipeline/PipelineSettings.h"
 #include "microsteer/vision/DetectorSettings.h"
 
@@ -42,8 +43,22 @@ struct UpdateTrackingSettings {
     TrackingSettings settings;
 };
 
+// calibrate-frame (pipeline/FrameCalibration.h) with the selected robot; needs the coils
+// armed. While it runs the field follows the calibration, not the controller.
+struct CalibrateFrame {
+    FrameCalibrationSettings settings;
+};
+struct CancelFrameCalibration {};
+// A new camera-to-coil frame (coils.camera_rotation_deg, camera_mirror), e.g. the one
+// calibrate-frame found; the controller starts its offset estimate afresh.
+struct SetCameraToCoilFrame {
+    double rotation_deg{0.0};
+    bool mirror{false};
+};
+
 using LoopCommand =
     std::variant<SelectRobotAt, ClearSelection, SetTarget, SetPath, ClearGoal, Arm, Disarm,
-                 UpdateControllerSettings, UpdateDetectorSettings, UpdateTrackingSettings>;
+                 UpdateControllerSettings, UpdateDetectorSettings, UpdateTrackingSettings,
+                 CalibrateFrame, CancelFrameCalibration, SetCameraToCoilFrame>;
 
 }  // namespace microsteer::pipeline

@@ -14,9 +14,11 @@
 #include "microsteer/camera/Frame.h"
 #include "microsteer/coils/CoilDriver.h"
 #include "microsteer/coils/FieldCommander.h"
+#include "microsteer/control/HandednessCheck.h"
 #include "microsteer/control/SteeringController.h"
 #include "microsteer/core/ImageToLab.h"
 #include "microsteer/core/Telemetry.h"
+#include "microsteer/pipeline/FrameCalibration.h"
 #include "microsteer/pipeline/FrameRateMeter.h"
 #include "microsteer/pipeline/FrameWatchdog.h"
 #include "microsteer/pipeline/LatencyWindow.h"
@@ -70,6 +72,10 @@ class LoopCore {
     // The fault that keeps the field off until the next Arm; unset when there is none.
     const std::optional<LoopFault>& fault() const { return fault_; }
     const FrameWatchdog& frameWatchdog() const { return frame_watchdog_; }
+    // The latest calibrate-frame (running or finished); unset before the first.
+    const std::optional<FrameCalibrationStatus>& frameCalibration() const {
+        return calibration_status_;
+    }
 
   private:
     void selectNearest(const camera::Frame& frame, PixelVec point_px, double radius_px);
@@ -88,6 +94,15 @@ class LoopCore {
     // refused one clears the goal and says why in the message.
     void setGoal(control::Goal goal, const camera::Frame& current_frame);
     void setMessage(std::string text) { message_ = std::move(text); }
+    // calibrate-frame (LoopCore.cpp's FrameCalibration block).
+    bool calibrating() const { return calibration_ && !calibration_->finished(); }
+    void startCalibration(const FrameCalibrationSettings& settings);
+    control::ControlOutput calibrationStep(double time_s, const vision::TrackUpdate& update);
+    void endCalibration(const std::string& failure);
+    void setCameraToCoilFrame(const SetCameraToCoilFrame& frame);
+    // The live handedness check after the coils were commanded; returns the reason the field
+    // is off now (WrongHandedness when it tripped: coils stopped, fault latched).
+    FieldOffReason watchHandedness(double time_s, bool tracked, FieldOffReason reason);
 
     coils::CoilDriver& coils_;
     coils::FieldCommander field_commander_;
@@ -124,6 +139,9 @@ class LoopCore {
     bool stalled_{false};  // the watchdog has fired and no frame has come since
     bool seen_frame_{false};
     std::optional<LoopFault> fault_;
+    control::HandednessCheck handedness_;
+    std::optional<FrameCalibration> calibration_;
+    std::optional<FrameCalibrationStatus> calibration_status_;
 };
 
 }  // namespace microsteer::pipeline

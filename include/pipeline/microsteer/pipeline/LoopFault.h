@@ -13,6 +13,7 @@
 namespace microsteer::pipeline {
 
 struct LoopFault {
+    // reason: also WrongHandedness (the live handedness check, control/HandednessCheck.h).
     FieldOffReason reason{FieldOffReason::CoilFault};  // CoilFault | CameraStalled | LoopFailed
     std::string message;                               // for people: what, and what to do
     SteadyTime at{};                                   // when the loop noticed it

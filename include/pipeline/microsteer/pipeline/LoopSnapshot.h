@@ -13,6 +13,7 @@
 #include "microsteer/core/ImageToLab.h"
 #include "microsteer/core/ParticleRecord.h"
 #include "microsteer/core/Telemetry.h"
+#include "microsteer/pipeline/FrameCalibration.h"
 #include "microsteer/pipeline/LoopFault.h"
 
 namespace microsteer::pipeline {
@@ -67,6 +68,8 @@ struct LoopSnapshot {
     std::string message;
     // The fault that keeps the field off until the next Arm (LoopCore::fault()).
     std::optional<LoopFault> fault;
+    // The latest calibrate-frame of this loop (running or finished); unset before the first.
+    std::optional<FrameCalibrationStatus> frame_calibration;
     // The loop's last snapshot: the source ended or failed, or the loop was stopped; no
     // newer one will follow (so an observer can tell "ended" from "stalled").
     bool loop_ended{false};

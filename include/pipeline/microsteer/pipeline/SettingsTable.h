@@ -172,6 +172,8 @@ void controlFields(V& v, S& s) {
     v("hold_release_um", s.hold_release_um, SettingRange{0.0, 10000.0, "um"});
     v("expected_latency_s", s.expected_latency_s, SettingRange{0.0, 1.0, "s"});
     v("max_track_gap_s", s.max_track_gap_s, SettingRange{0.01, 60.0, "s"});
+    // Stops a run whose robot turns against the field (a mirror the frame does not know).
+    v("handedness_check", s.handedness_check);
 }
 
 template <class V, class S>

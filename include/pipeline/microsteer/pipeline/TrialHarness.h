@@ -39,6 +39,11 @@ struct TrialConfig {
     double arrival_um{5.0};      // the robot has arrived when this close (ground truth)
     double timeout_factor{3.0};  // success means arrival within this times the straight-line time
     double hold_s{10.0};         // how long the hold is measured after arrival
+    // The camera's mount against the coils (simulation.camera_rotation_deg, camera_mirror),
+    // and whether calibrate-frame runs first in each trial (its frame is then applied).
+    double camera_rotation_deg{0.0};
+    bool camera_mirror{false};
+    bool calibrate_frame{false};
 };
 
 struct TrialResult {
@@ -58,6 +63,12 @@ struct TrialResult {
     double latency_ms_median{0.0};
     double latency_ms_p99{0.0};
     int frames{0};
+    // A fault stopped the run (its reason, e.g. "wrong handedness"); empty when none did.
+    std::string stopped_by;
+    // With calibrate_frame: what it found.
+    double calibrated_rotation_deg{0.0};
+    bool calibrated_mirror{false};
+    double calibration_residual_deg{0.0};
 };
 
 struct TrialSummary {
@@ -70,6 +81,7 @@ struct TrialSummary {
     std::optional<double> path_completion_s_median;
     double latency_ms_median{0.0};
     double latency_ms_p99{0.0};
+    int stopped_by_handedness_check{0};  // trials the live handedness check stopped
 };
 
 // Runs trial `index` (seed = config.seed + index). `latencies_ms` receives every frame's loop
