@@ -8,6 +8,7 @@ microsteer_add_gtest(microsteer_control_tests
     PathPlannerTest.cpp
     SteeringControllerTest.cpp
     GoalCheckTest.cpp
+    HandednessCheckTest.cpp
     ClosedLoopTrialsTest.cpp
   LIBS microsteer_control
   LABELS unit)
