@@ -37,6 +37,8 @@ add_library(microsteer_ui STATIC
   PortState.h
   RecordControl.cpp
   RecordControl.h
+  FrameCalibrationControl.cpp
+  FrameCalibrationControl.h
   RecordingTap.cpp
   RecordingTap.h
   RobotDescription.cpp

@@ -161,6 +161,20 @@ void ClosedLoopPort::applyTrackingSettings(const pipeline::TrackingSettings& set
     post(pipeline::UpdateTrackingSettings{settings});
 }
 
+void ClosedLoopPort::calibrateFrame(const pipeline::FrameCalibrationSettings& settings) {
+    post(pipeline::Arm{});
+    post(pipeline::CalibrateFrame{settings});
+}
+
+void ClosedLoopPort::applyCameraToCoilFrame(double rotation_deg, bool mirror) {
+    {
+        const std::lock_guard lock(mutex_);
+        settings_.coils.camera_rotation_deg = rotation_deg;
+        settings_.coils.camera_mirror = mirror;
+    }
+    post(pipeline::SetCameraToCoilFrame{rotation_deg, mirror});
+}
+
 std::string ClosedLoopPort::startupReport() const {
     const std::lock_guard lock(mutex_);
     return startup_report_;

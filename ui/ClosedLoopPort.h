@@ -58,6 +58,8 @@ class ClosedLoopPort : public LoopPort {
     void applyControllerSettings(const control::ControllerSettings& settings) override;
     void applyTrackingSettings(const pipeline::TrackingSettings& settings) override;
     bool resetSimulatedRobot() override;
+    void calibrateFrame(const pipeline::FrameCalibrationSettings& settings) override;
+    void applyCameraToCoilFrame(double rotation_deg, bool mirror) override;
     std::string startupReport() const override;
     RecordingTap* recordingTap() override { return tap_.get(); }
 

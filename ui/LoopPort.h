@@ -64,6 +64,16 @@ class LoopPort {
     // With the simulated world: puts the robot back in the middle of the view (nothing when the
     // world is not simulated). Returns false when there is no simulated world to reset.
     virtual bool resetSimulatedRobot() { return false; }
+    // calibrate-frame with the selected robot: arms the coils and starts it (its progress and
+    // result come in the snapshots' frame_calibration).
+    virtual void calibrateFrame(const pipeline::FrameCalibrationSettings& settings) {
+        (void)settings;
+    }
+    // A new camera-to-coil frame for the session's settings and the running loop.
+    virtual void applyCameraToCoilFrame(double rotation_deg, bool mirror) {
+        (void)rotation_deg;
+        (void)mirror;
+    }
     // What the last start did with the tracking settings (e.g. estimated them from the new
     // source's first frame); empty when it kept them.
     virtual std::string startupReport() const { return {}; }

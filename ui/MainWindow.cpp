@@ -23,6 +23,7 @@
 #include "CoilsPanel.h"
 #include "ControlPanel.h"
 #include "CurrentBars.h"
+#include "FrameCalibrationControl.h"
 #include "LastSession.h"
 #include "PlotsPanel.h"
 #include "RecordControl.h"
@@ -243,6 +244,10 @@ void MainWindow::buildActions() {
     }
     reset_robot_action_->setToolTip(
         tr("Simulation: put the robot back in the middle of the view (Ctrl+Shift+R)"));
+    frame_calibration_ = new FrameCalibrationControl(loop_, this);
+    loop_menu->addAction(frame_calibration_->action());
+    connect(frame_calibration_, &FrameCalibrationControl::status, this,
+            [this](const QString& text, int ms) { statusBar()->showMessage(text, ms); });
     loop_menu->addSeparator();
     loop_menu->addAction(quit);
 
@@ -477,6 +482,7 @@ void MainWindow::refresh() {
         shown_ = std::move(snapshot);
         shown_arrival_ = {SteadyClock::now(), QTime::currentTime().toString("HH:mm:ss")};
         noteSelectionOutcome();
+        frame_calibration_->watch(shown_.get());
         if (pending_goal_ && shown_->telemetry.frame_time > *pending_goal_)
             pending_goal_.reset();
         if (goal_cleared_at_ && shown_->telemetry.frame_time > *goal_cleared_at_)

@@ -28,6 +28,7 @@ namespace microsteer::ui {
 
 class VideoView;
 class CurrentBars;
+class FrameCalibrationControl;
 class PlotsPanel;
 class ControlPanel;
 class TrackingPanel;
@@ -54,6 +55,7 @@ class MainWindow : public QMainWindow {
     QAction* armAction() const { return arm_action_; }
     QAction* legendAction() const { return legend_action_; }
     QAction* resetRobotAction() const { return reset_robot_action_; }
+    FrameCalibrationControl* frameCalibration() const { return frame_calibration_; }
     ControlPanel* controlPanel() const { return control_; }
     TrackingPanel* trackingPanel() const { return tracking_; }
     RecordControl* recordControl() const { return record_; }
@@ -131,6 +133,7 @@ class MainWindow : public QMainWindow {
     QAction* fit_action_{nullptr};
     QAction* legend_action_{nullptr};
     QAction* reset_robot_action_{nullptr};
+    FrameCalibrationControl* frame_calibration_{nullptr};
     QLabel* badge_{nullptr};
     QAction* badge_action_{nullptr};
     QLabel* banner_{nullptr};

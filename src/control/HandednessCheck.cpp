@@ -1,24 +1,26 @@
 #include "microsteer/control/HandednessCheck.h"
 
-#include <algorithm>
 #include <cmath>
 #include <sstream>
 
-#include "microsteer/core/Angles.h"
-
 namespace microsteer::control {
+
+namespace {
+
+std::complex<double> unit(double angle_rad) {
+    return std::polar(1.0, angle_rad);
+}
+
+}  // namespace
 
 HandednessCheck::HandednessCheck(const HandednessCheckSettings& settings) : settings_(settings) {}
 
 void HandednessCheck::reset() {
     start_s_.reset();
-    previous_.reset();
-    votes_.clear();
+    blocks_.clear();
+    mirrored_ = 0.0;
+    configured_ = 0.0;
     tripped_ = false;
-}
-
-int HandednessCheck::againstInWindow() const {
-    return static_cast<int>(std::count(votes_.begin(), votes_.end(), true));
 }
 
 void HandednessCheck::add(double time_s, double field_heading_lab_rad, LabVec_um robot_um) {
@@ -26,47 +28,54 @@ void HandednessCheck::add(double time_s, double field_heading_lab_rad, LabVec_um
         closeBlock();
     if (!start_s_) {
         start_s_ = time_s;
-        sum_cos_ = 0.0;
-        sum_sin_ = 0.0;
+        field_sum_ = {};
+        field_samples_ = 0;
         first_um_ = robot_um;
     }
-    sum_cos_ += std::cos(field_heading_lab_rad);
-    sum_sin_ += std::sin(field_heading_lab_rad);
+    field_sum_ += unit(field_heading_lab_rad);
+    ++field_samples_;
     last_um_ = robot_um;
 }
 
 void HandednessCheck::closeBlock() {
-    const LabVec_um moved = last_um_ - first_um_;
-    Block block;
-    block.field_heading_rad = std::atan2(sum_sin_, sum_cos_);
-    block.motion_heading_rad = std::atan2(moved.y, moved.x);
-    block.moved_enough = moved.norm() >= settings_.min_block_motion_um;
-    // The next block starts where this one ended, so no motion is lost between them.
     start_s_.reset();
-    if (previous_ && previous_->moved_enough && block.moved_enough) {
-        const double field_turn =
-            radToDeg(wrapAngle_rad(block.field_heading_rad - previous_->field_heading_rad));
-        const double motion_turn =
-            radToDeg(wrapAngle_rad(block.motion_heading_rad - previous_->motion_heading_rad));
-        const auto clear = [&](double turn) {
-            return std::abs(turn) >= settings_.min_turn_deg &&
-                   std::abs(turn) <= settings_.max_turn_deg;
-        };
-        if (clear(field_turn) && clear(motion_turn)) {
-            votes_.push_back(field_turn * motion_turn < 0.0);
-            if (static_cast<int>(votes_.size()) > settings_.window)
-                votes_.pop_front();
-            if (againstInWindow() >= settings_.against_to_trip)
-                tripped_ = true;
-        }
+    const LabVec_um moved = last_um_ - first_um_;
+    const std::complex<double> field = field_sum_ / static_cast<double>(field_samples_);
+    if (moved.norm() < settings_.min_block_motion_um ||
+        std::abs(field) < settings_.min_field_steadiness)
+        return;  // not informative: kept out of the window, which goes on
+    blocks_.push_back({std::arg(field), std::atan2(moved.y, moved.x)});
+    if (static_cast<int>(blocks_.size()) > settings_.window)
+        blocks_.pop_front();
+    evaluate();
+}
+
+void HandednessCheck::evaluate() {
+    if (static_cast<int>(blocks_.size()) < settings_.window)
+        return;
+    std::complex<double> configured{};
+    std::complex<double> mirrored{};
+    std::complex<double> doubled{};
+    for (const Block& b : blocks_) {
+        configured += unit(b.field_heading_rad - b.motion_heading_rad);
+        mirrored += unit(b.field_heading_rad + b.motion_heading_rad);
+        doubled += unit(2.0 * b.field_heading_rad);
     }
-    previous_ = block;
+    const double n = static_cast<double>(blocks_.size());
+    configured_ = std::abs(configured) / n;
+    mirrored_ = std::abs(mirrored) / n;
+    const bool spread = std::abs(doubled) / n <= settings_.max_heading_concentration;
+    if (spread && mirrored_ >= settings_.min_mirrored_agreement &&
+        configured_ <= settings_.max_configured_agreement)
+        tripped_ = true;
 }
 
 std::string HandednessCheck::describe() const {
     std::ostringstream s;
-    s << againstInWindow() << " of the last " << comparisonsInWindow()
-      << " clear turns of the field";
+    s.precision(2);
+    s << "over the last " << blocksInWindow()
+      << " steady blocks the robot's motion fits a mirrored field (agreement " << mirrored_
+      << ") and not the field itself (" << configured_ << ")";
     return s.str();
 }
 

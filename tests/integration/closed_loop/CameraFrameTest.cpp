@@ -116,8 +116,8 @@ TEST(CameraFrame, WithoutCalibrationTheHandednessCheckStopsTheRun) {
         const TrialResult r = runTrial(trials(true, false), i, latencies);
         EXPECT_FALSE(r.success);
         EXPECT_EQ(r.stopped_by, "wrong handedness") << r.failure;
-        // Stopped long before the robot could have spiralled away: a few seconds.
-        EXPECT_LT(r.frames, 30 * 20) << "trial " << i;
+        // Stopped before the robot could spiral out of view: well within half a minute.
+        EXPECT_LT(r.frames, 30 * 30) << "trial " << i;
     }
 }
 

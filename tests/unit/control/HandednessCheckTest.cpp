@@ -1,5 +1,5 @@
 // The live handedness check: a robot that turns against the field's turns trips it; one that
-// follows the field, noise and turns too small or too large to read never do.
+// follows the field, motion unrelated to the field and headings on one axis never do.
 
 #include "microsteer/control/HandednessCheck.h"
 
@@ -43,8 +43,9 @@ TEST(HandednessCheck, ARobotTurningAgainstTheFieldTripsIt) {
     for (const double step : {30.0, -45.0, 90.0, 120.0}) {
         const HandednessCheck check = feed(20.0, step, -1.0, 3.0, 0.1, 1);
         EXPECT_TRUE(check.tripped()) << step;
-        EXPECT_GE(check.againstInWindow(), 5);
-        EXPECT_NE(check.describe().find("of the last"), std::string::npos);
+        EXPECT_GT(check.mirroredAgreement(), 0.8);
+        EXPECT_LT(check.configuredAgreement(), 0.4);
+        EXPECT_NE(check.describe().find("mirrored"), std::string::npos);
     }
 }
 
@@ -57,13 +58,34 @@ TEST(HandednessCheck, ARobotFollowingTheFieldNeverTripsIt) {
     }
 }
 
-// A field that turns by too little (noise-sized) or by about half a turn (whose sense cannot
-// be read) gives no verdict at all, whatever the robot does.
-TEST(HandednessCheck, TurnsOutsideTheMarginsAreNotCounted) {
-    for (const double step : {5.0, 175.0, 180.0}) {
+// Headings on one axis (a field that barely turns, or flips by half a turn) cannot tell the
+// two relations apart: no verdict, whatever the robot does.
+TEST(HandednessCheck, HeadingsOnOneAxisGiveNoVerdict) {
+    for (const double step : {2.0, 180.0}) {
         const HandednessCheck check = feed(60.0, step, -1.0, 2.0, 0.1, 3);
         EXPECT_FALSE(check.tripped()) << step;
-        EXPECT_EQ(check.comparisonsInWindow(), 0) << step;
+    }
+}
+
+// A field that swings faster than the robot can turn (Algorithm 1 orbiting its target) says
+// nothing about handedness: the robot's motion is unrelated to it, and the check never trips.
+TEST(HandednessCheck, MotionUnrelatedToTheFieldNeverTripsIt) {
+    std::mt19937_64 rng(8);
+    std::uniform_real_distribution<double> any(-kPi, kPi);
+    for (int run = 0; run < 50; ++run) {
+        HandednessCheck check;
+        LabVec_um p{};
+        double field = any(rng);
+        double motion = any(rng);
+        for (int n = 0; n < static_cast<int>(60 * kFps); ++n) {
+            if (n % 15 == 0) {  // a new field and a new, unrelated direction every 0.5 s
+                field = any(rng);
+                motion = any(rng);
+            }
+            p += LabVec_um::fromAngle(motion, kSpeed_um_s / kFps);
+            check.add(n / kFps, field, p);
+        }
+        EXPECT_FALSE(check.tripped()) << "run " << run << ": " << check.describe();
     }
 }
 
@@ -72,12 +94,12 @@ TEST(HandednessCheck, AStillRobotGivesNoVerdictAndResetForgets) {
     for (int n = 0; n < 600; ++n)
         check.add(n / kFps, degToRad(40.0) * std::floor(n / kFps), LabVec_um{5.0, 5.0});
     EXPECT_FALSE(check.tripped());
-    EXPECT_EQ(check.comparisonsInWindow(), 0);
+    EXPECT_EQ(check.blocksInWindow(), 0);
     HandednessCheck against = feed(20.0, 40.0, -1.0, 1.0, 0.0, 2);
     ASSERT_TRUE(against.tripped());
     against.reset();
     EXPECT_FALSE(against.tripped());
-    EXPECT_EQ(against.comparisonsInWindow(), 0);
+    EXPECT_EQ(against.blocksInWindow(), 0);
 }
 
 }  // namespace

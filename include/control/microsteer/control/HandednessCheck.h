@@ -2,18 +2,28 @@
 // The live check for a camera-to-coil frame of the wrong handedness (a mirrored image that is
 // not configured as such). Then turning the field one way turns the robot the other way, every
 // heading correction makes the error grow and the robot spirals; no offset estimate can fix
-// it. This check watches for exactly that sign: the loop feeds it, every frame the field is on
-// and the robot tracked, the field's heading and the robot's position (lab frame). Over
-// blocks of `block_s` it takes the field's mean heading and the robot's direction of motion;
-// between two blocks in which the field turned by a clear angle (and the robot moved far
-// enough for its direction to be clear of Brownian noise) it compares the robot's turn with
-// the field's. Wrong handedness: the robot turned against the field in `against_to_trip` of
-// the last `window` such comparisons.
+// it. The loop feeds this check, every frame the field is on and the robot tracked, with the
+// field's heading and the robot's position (lab frame). Over blocks of `block_s` it takes the
+// field's mean heading F and the robot's direction of motion V, and over the last `window`
+// blocks it asks which frame explains them, as calibrate-frame does (coils/CameraFrameFit.h)
+// with the headings it happens to see:
 //
-// Margins, so that noise never trips it: a turn counts only from min_turn_deg (20 deg; the
-// block direction's noise at 8 um/s over 0.5 s is a few degrees), turns near 180 deg (whose
-// sense is ambiguous) not at all, and most of a window must agree.
+//   the configured frame is right:  V = F - a   (a: what is left of the robot's offset)
+//   it has the wrong handedness:    V = c - F   (the robot turns against the field)
+//
+// Each is measured by the agreement |mean exp(i(F -+ V))| (1: every block fits, about 0.3 for
+// unrelated angles). It trips when the mirrored relation fits and the configured one does not.
+//
+// Margins, so that noise never trips it: a block counts only when the field held still in it
+// (steadiness, so a field that swings faster than the robot can turn, as Algorithm 1's does
+// while it orbits the target, is not read as anything) and the robot moved far enough for its
+// direction to be clear of Brownian noise; the field's headings must be spread over the window
+// (on one axis the two relations cannot be told apart); and the agreements have wide margins:
+// sixteen unrelated blocks reach 0.8 with a probability of about exp(-16 * 0.8^2) ~ 4e-5, and
+// must at the same time fit the configured frame badly. In a mirrored world the mirrored
+// agreement is 0.93-0.98 (measured): the check trips 12-21 s after arming.
 
+#include <complex>
 #include <deque>
 #include <optional>
 #include <string>
@@ -24,11 +34,12 @@ namespace microsteer::control {
 
 struct HandednessCheckSettings {
     double block_s{0.5};
-    double min_turn_deg{20.0};
-    double max_turn_deg{160.0};
     double min_block_motion_um{2.5};
-    int window{6};
-    int against_to_trip{5};
+    double min_field_steadiness{0.9};  // |mean unit field| within a block (0.9: about +-25 deg)
+    int window{16};                    // blocks
+    double min_mirrored_agreement{0.8};
+    double max_configured_agreement{0.4};
+    double max_heading_concentration{0.8};  // |mean exp(2iF)|: the headings must spread
 };
 
 class HandednessCheck {
@@ -41,28 +52,32 @@ class HandednessCheck {
     void reset();
 
     bool tripped() const { return tripped_; }
-    int againstInWindow() const;
-    int comparisonsInWindow() const { return static_cast<int>(votes_.size()); }
-    // "5 of the last 6 clear turns of the field" (those the robot turned against)
+    int blocksInWindow() const { return static_cast<int>(blocks_.size()); }
+    // The agreements over the window now (0 before it is full).
+    double mirroredAgreement() const { return mirrored_; }
+    double configuredAgreement() const { return configured_; }
+    // "over the last 16 steady blocks the robot's motion fits a mirrored field (0.97) and not
+    // the field itself (0.08)"
     std::string describe() const;
 
   private:
     struct Block {
         double field_heading_rad{0.0};
         double motion_heading_rad{0.0};
-        bool moved_enough{false};
     };
     void closeBlock();
+    void evaluate();
 
     HandednessCheckSettings settings_;
     // The block being filled.
     std::optional<double> start_s_;
-    double sum_cos_{0.0};
-    double sum_sin_{0.0};
+    std::complex<double> field_sum_{};
+    int field_samples_{0};
     LabVec_um first_um_{};
     LabVec_um last_um_{};
-    std::optional<Block> previous_;
-    std::deque<bool> votes_;  // true: the robot turned against the field
+    std::deque<Block> blocks_;  // the informative ones, newest last
+    double mirrored_{0.0};
+    double configured_{0.0};
     bool tripped_{false};
 };
 
