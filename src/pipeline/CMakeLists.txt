@@ -9,6 +9,8 @@ add_library(microsteer_pipeline STATIC
   LockstepRunner.cpp
   LoopCore.cpp
   LoopEvents.cpp
+  LoopCoreCameraFrame.cpp
+  FrameCalibration.cpp
   OverlayBuilder.cpp
   PacedFrameSource.cpp
   PathFile.cpp

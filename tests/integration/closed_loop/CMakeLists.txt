@@ -7,6 +7,7 @@ microsteer_add_gtest(microsteer_closed_loop_tests
     CliAbsurdInputTest.cpp
     CliStallTest.cpp
     EventLogTest.cpp
+    CameraFrameTest.cpp
     ${PROJECT_SOURCE_DIR}/tests/integration/coils_pty/ChildProcess.cpp
   LIBS microsteer_pipeline
   LABELS integration

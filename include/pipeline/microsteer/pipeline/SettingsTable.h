@@ -99,6 +99,9 @@ void simulationFields(V& v, S& s) {
     v("measured_current_noise_A", s.measured_current_noise_A, SettingRange{0.0, 1.0, "A"});
     v("overcurrent_fault_at_s", s.overcurrent_fault_at_s, SettingRange{0.0, 1e6, "s"});
     v("seed", s.seed, SettingRange{0.0, 18446744073709551615.0, ""});
+    // The camera turned and mirrored against the coil axes (sim/CameraMount.h).
+    v("camera_rotation_deg", s.camera_rotation_deg, SettingRange{-360.0, 360.0, "deg"});
+    v("camera_mirror", s.camera_mirror);
 }
 
 template <class V, class S>
@@ -169,6 +172,8 @@ void controlFields(V& v, S& s) {
     v("hold_release_um", s.hold_release_um, SettingRange{0.0, 10000.0, "um"});
     v("expected_latency_s", s.expected_latency_s, SettingRange{0.0, 1.0, "s"});
     v("max_track_gap_s", s.max_track_gap_s, SettingRange{0.01, 60.0, "s"});
+    // Stops a run whose robot turns against the field (a mirror the frame does not know).
+    v("handedness_check", s.handedness_check);
 }
 
 template <class V, class S>
