@@ -4,6 +4,7 @@ add_library(microsteer_core STATIC
   CurrentEncoding.cpp
   OverlayScene.cpp
   Result.cpp
+  RotatingField.cpp
   Telemetry.cpp
   ThreadPriority.cpp
 )

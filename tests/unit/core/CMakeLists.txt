@@ -1,4 +1,4 @@
 microsteer_add_gtest(microsteer_core_tests
-  SOURCES ImageToLabTest.cpp AnglesTest.cpp ThreadPriorityTest.cpp CurrentEncodingTest.cpp
+  SOURCES ImageToLabTest.cpp AnglesTest.cpp ThreadPriorityTest.cpp CurrentEncodingTest.cpp RotatingFieldTest.cpp
   LIBS microsteer_core
   LABELS unit)
