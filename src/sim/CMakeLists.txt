@@ -2,6 +2,7 @@
 add_library(microsteer_sim STATIC
   SimulationSettings.cpp
   World.cpp
+  MagneticRoller.cpp
   BrightFieldRenderer.cpp
   SimulatedMicroscope.cpp
   SimulatedCoils.cpp

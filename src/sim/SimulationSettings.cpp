@@ -65,6 +65,8 @@ void SimulationSettings::validate() const {
     require(viscosity_mPa_s > 0.0, "viscosity_mPa_s must be positive");
     require(std::isfinite(torque_gain_rad_per_s_mT) && torque_gain_rad_per_s_mT >= 0.0,
             "torque_gain_rad_per_s_mT must be >= 0");
+    require(rolling_efficiency >= 0.0 && rolling_efficiency <= 1.0,
+            "rolling_efficiency must be in [0, 1]");
     require(internal_step_s >= 1e-6 && internal_step_s <= 0.01,
             "internal_step_s must be in [1e-6, 0.01] s");
     require(actuation_mT_per_A.allFinite(), "actuation matrix must be finite");

@@ -88,6 +88,7 @@ void World::placeParticles() {
     robot.speed_um_s = settings_.speed_um_s;
     robot.turn_rate_rad_s = degToRad(settings_.intrinsic_turn_rate_deg_s);
     robot.magnetic = true;
+    robot.roller = rollerFor(robot);
     particles_.push_back(robot);
 
     const auto placeAnywhere = [&](Particle& p) {
@@ -118,6 +119,7 @@ void World::placeParticles() {
             const double sign = unit(rng_) < 0.5 ? -1.0 : 1.0;
             p.turn_rate_rad_s =
                 sign * degToRad(settings_.intrinsic_turn_rate_deg_s) * (0.5 + unit(rng_));
+            p.roller = rollerFor(p);
         }
         placeAnywhere(p);
         particles_.push_back(p);
@@ -233,6 +235,8 @@ void World::step() {
         const double ny = normal_(rng_);
         const double nphi = normal_(rng_);
         p.position_um += propulsion + p.push_um + LabVec_um{nx, ny} * p.sqrt_2Dt_dt;
+        if (p.magnetic)
+            p.position_um += p.roller.step(field_, h);
         p.heading_rad = wrapAngle_rad(p.heading_rad + dphi + nphi * p.sqrt_2Dr_dt);
         keepInChamber(p);
         if (p.kind == ParticleKind::Robot) {
@@ -243,6 +247,12 @@ void World::step() {
             p.offset_rad = wrapAngle_rad(p.offset_rad + walk);
         }
     }
+}
+
+MagneticRoller World::rollerFor(const Particle& p) const {
+    // The moment starts in the plane, where the swimmer's model has it (heading + offset).
+    return MagneticRoller(p.heading_rad + p.offset_rad, p.radius_um,
+                          settings_.torque_gain_rad_per_s_mT, settings_.rolling_efficiency);
 }
 
 LabVec_um World::startPosition_um() const {
@@ -272,6 +282,7 @@ void World::resetRobot() {
     Particle& robot = particles_.front();
     robot.position_um = startPosition_um();
     robot.heading_rad = wrapAngle_rad(degToRad(settings_.start_heading_deg));
+    robot.roller.setMomentInPlane(robot.heading_rad + robot.offset_rad);
     keepInChamber(robot);
 }
 

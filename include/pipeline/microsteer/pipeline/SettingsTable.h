@@ -93,6 +93,8 @@ void simulationFields(V& v, S& s) {
     // At most kMaxSimulationStepsPerFrame steps per frame as well (with simulation.fps).
     v("internal_step_s", s.internal_step_s, SettingRange{1e-6, 0.01, "s"});
     v("brownian", s.brownian);
+    // Translation / (radius x rotation rate) of a bead rolling on the glass; 1 = no slip.
+    v("rolling_efficiency", s.rolling_efficiency, SettingRange{0.0, 1.0, ""});
     v("coil_time_constant_s", s.coil_time_constant_s, SettingRange{0.0, 10.0, "s"});
     v("actuation_latency_s", s.actuation_latency_s, SettingRange{0.0, 5.0, "s"});
     v("coil_current_limit_A", s.coil_current_limit_A, SettingRange{0.001, 100.0, "A"});

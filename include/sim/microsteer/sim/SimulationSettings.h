@@ -79,6 +79,9 @@ struct SimulationSettings {
     double torque_gain_rad_per_s_mT{6.0};
     double internal_step_s{0.5e-3};  // Euler-Maruyama step, independent of the frame rate
     bool brownian{true};             // thermal noise on (tests of pure kinematics turn it off)
+    // Rolling on the glass (MagneticRoller): translation per (radius x rotation rate about an
+    // axis in the plane); 1 would be rolling without slip. docs/simulation.md, "Rolling".
+    double rolling_efficiency{0.2};
 
     // ---- coils --------------------------------------------------------------------------
     ActuationMatrix_mT_per_A actuation_mT_per_A{idealPairsActuationMatrix()};

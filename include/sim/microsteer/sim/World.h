@@ -17,6 +17,7 @@
 #include "microsteer/core/Coils.h"
 #include "microsteer/core/GroundTruth.h"
 #include "microsteer/core/ImageToLab.h"
+#include "microsteer/sim/MagneticRoller.h"
 #include "microsteer/sim/SimulationSettings.h"
 
 namespace microsteer::sim {
@@ -63,7 +64,8 @@ class World {
         bool magnetic{false};
         double sqrt_2Dt_dt{0.0};  // per-step Brownian amplitudes
         double sqrt_2Dr_dt{0.0};
-        LabVec_um push_um{};  // repulsion displacement of the current step
+        LabVec_um push_um{};      // repulsion displacement of the current step
+        MagneticRoller roller{};  // rolling on the glass in a field out of the plane
     };
     struct PendingCommand {
         double effective_time_s;
@@ -77,6 +79,7 @@ class World {
     // Reflects a particle that crossed a chamber wall back inside (no-op without walls).
     void keepInChamber(Particle& p) const;
     LabVec_um startPosition_um() const;
+    MagneticRoller rollerFor(const Particle& p) const;
 
     const SimulationSettings settings_;
     const double step_s_;
