@@ -7,6 +7,7 @@ add_executable(microsteer-cli
   ProgressLine.cpp
   DetectCommand.cpp
   FaultReport.cpp
+  FieldModeOptions.cpp
   FrameReader.cpp
   RecordingInput.cpp
   RunCommand.cpp

@@ -13,6 +13,7 @@
 #include "ArgParser.h"
 #include "Commands.h"
 #include "FaultReport.h"
+#include "FieldModeOptions.h"
 #include "SessionOptions.h"
 #include "SignalWatch.h"
 #include "microsteer/control/GoalCheck.h"
@@ -39,6 +40,9 @@ struct RunPlan {
     std::string write_frames;
     std::optional<record::RecordingSettings> recording;
     std::string snapshot_png;
+    // --mode and its parameters (closed loop when not given), and the script to play.
+    pipeline::FieldModeSettings field{};
+    std::shared_ptr<const pipeline::FieldScript> script;
 };
 
 // The last processed frame with its overlays, at the camera's resolution, as PNG.
@@ -145,6 +149,7 @@ void printSummary(std::ostream& out, const Totals& totals, const TelemetrySample
 }
 
 void postPlan(const RunPlan& plan, const ImageToLab& image_to_lab, auto& loop) {
+    loop.post(pipeline::SetFieldMode{plan.field, plan.script});
     if (plan.select_px)
         loop.post(pipeline::SelectRobotAt{*plan.select_px});
     if (plan.target)
@@ -250,6 +255,8 @@ RunEnd stepUntilDone(pipeline::LockstepRunner& runner, const RunPlan& plan, Sign
         // Nobody can arm again in a scripted run: a latched fault ends it.
         if (const auto& fault = runner.core().fault())
             return {"fault (" + std::string(toString(fault->reason)) + ")", kExitFault};
+        if (runner.telemetry().field_off_reason == FieldOffReason::ScriptEnded)
+            return {"script ended", 0};
         if (doneInSourceTime(plan, runner.framesProcessed(),
                              runner.lastFrame()->source_time_s - *first_t, 1.0 / fps))
             return {"", 0};
@@ -322,6 +329,8 @@ std::string watchUntilDone(const pipeline::ClosedLoop& loop, const RunPlan& plan
         // Nobody can arm again in a scripted run: a latched fault ends it.
         if (last->fault)
             return "fault (" + std::string(toString(last->fault->reason)) + ")";
+        if (last->telemetry.field_off_reason == FieldOffReason::ScriptEnded)
+            return "script ended";
         if (!last->message.empty() && last->message.rfind("source ", 0) == 0)
             return last->message;
         const double elapsed = toSeconds(SteadyClock::now() - start);
@@ -413,8 +422,9 @@ int runCommand(const CommandArgs& args, std::ostream& out, std::ostream& err) {
         .option("select", "X,Y", "select the robot nearest to this pixel, however far")
         .option("target", "X,Y", "steer the selected robot to this point (um, image axes)")
         .option("path", "FILE.csv", "follow this path: one x_um,y_um per line (image axes)")
-        .option("controller", "MODE", "paper | adaptive")
-        .flag("arm", "arm the coils (without it the field stays off)")
+        .option("controller", "MODE", "paper | adaptive");
+    addFieldModeOptions(p);
+    p.flag("arm", "arm the coils (without it the field stays off)")
         .flag("realtime",
               "pace a simulated microscope or a recording at its frame rate on separate threads")
         .option("write-frames", "FILE.avi", "write every frame, unannotated, as Motion-JPEG AVI")
@@ -468,6 +478,8 @@ int runCommand(const CommandArgs& args, std::ostream& out, std::ostream& err) {
         else
             throw UsageError("run: --controller must be paper or adaptive, got '" + mode + "'");
     }
+    plan.script = fieldModeFromOptions(p, settings);
+    plan.field = settings.field;
     plan.arm = p.given("arm");
     plan.realtime = p.given("realtime");
     if (p.given("write-frames"))
@@ -514,6 +526,10 @@ int runCommand(const CommandArgs& args, std::ostream& out, std::ostream& err) {
     // A source without detector settings chosen for it starts with settings estimated from its
     // first frame (pipeline/StartupTracking.h); say which.
     checkGoalInView(plan, devices.value(), settings);
+    if (Result<void> f = pipeline::checkFrequencyForFrameRate(
+            settings.field, devices.value().camera->nominalFps().value_or(0.0));
+        !f)
+        throw UsageError("run: --rolling-frequency-hz: " + f.error().message);
     const pipeline::StartupTracking startup = pipeline::startupTracking(settings, devices.value());
     settings.tracking = startup.tracking;
     if (!startup.report.empty())

@@ -65,6 +65,12 @@ int trialsCommand(const CommandArgs& args, std::ostream& out, std::ostream& err)
                 "Task 'path': follow a drawn-like S curve spanning 150 um. See docs/control.md.");
     p.option("task", "target|path", "which task", "target")
         .option("controller", "paper|adaptive", "which controller", "adaptive")
+        .option("mode", "closed-loop|rolling",
+                "closed-loop: orient a swimmer's moment; rolling: roll a fuel-free bead with a "
+                "rotating field whose heading the controller chooses (--speed-um-s unused)",
+                "closed-loop")
+        .option("rolling-frequency-hz", "F", "rolling: the field's frequency", "1.5")
+        .option("rolling-amplitude-mt", "B", "rolling: the field's amplitude", "2")
         .option("trials", "N", "number of trials", "10")
         .option("seed", "S", "seed of the first trial (trial i uses S+i)", "1")
         .option("speed-um-s", "V", "robot self-propulsion speed", "8")
@@ -101,6 +107,10 @@ int trialsCommand(const CommandArgs& args, std::ostream& out, std::ostream& err)
         config.mode = control::ControllerMode::Adaptive;
     else
         throw UsageError("trials: --controller must be paper or adaptive, got '" + mode + "'");
+    const std::string field_mode = p.get("mode");
+    if (field_mode != "closed-loop" && field_mode != "rolling")
+        throw UsageError("trials: --mode must be closed-loop or rolling, got '" + field_mode + "'");
+    config.rolling = field_mode == "rolling";
     const long long trials = p.getInt("trials");
     if (trials <= 0 || trials > 100000)
         throw UsageError("trials: --trials must be in 1..100000");
@@ -132,6 +142,14 @@ int trialsCommand(const CommandArgs& args, std::ostream& out, std::ostream& err)
         throw UsageError("trials: --distractors must be in 0..200");
     config.distractors = static_cast<int>(distractors);
     config.distance_um = positive("distance-um");
+    config.rolling_frequency_Hz = positive("rolling-frequency-hz");
+    config.rolling_amplitude_mT = positive("rolling-amplitude-mt");
+    if (config.rolling && 2.0 * config.rolling_frequency_Hz >= config.fps)
+        throw UsageError(
+            "trials: --rolling-frequency-hz must be below half of --fps (the loop "
+            "renders the field once per frame)");
+    if (config.rolling_amplitude_mT > 50.0)
+        throw UsageError("trials: --rolling-amplitude-mt must be at most 50");
     const long long jobs = p.getInt("jobs");
     if (jobs < 1 || jobs > 64)
         throw UsageError("trials: --jobs must be in 1..64");

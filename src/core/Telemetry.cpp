@@ -15,6 +15,7 @@ std::string_view toString(FieldOffReason reason) {
         case FieldOffReason::GoalDone: return "path finished";
         case FieldOffReason::CameraStalled: return "camera stalled";
         case FieldOffReason::LoopFailed: return "loop failed";
+        case FieldOffReason::ScriptEnded: return "script ended";
     }
     return "unknown";
 }

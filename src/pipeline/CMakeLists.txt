@@ -5,6 +5,9 @@ add_library(microsteer_pipeline STATIC
   ClosedLoop.cpp
   Devices.cpp
   FieldCommanderFactory.cpp
+  FieldModePlayer.cpp
+  FieldModeSettings.cpp
+  FieldScript.cpp
   FrameWatchdog.cpp
   LockstepRunner.cpp
   LoopCore.cpp

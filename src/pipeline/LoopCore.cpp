@@ -95,6 +95,7 @@ LoopCore::LoopCore(coils::CoilDriver& coils, coils::FieldCommander field_command
     , robot_tracker_(detectorFor(settings, image_to_lab), robotTrackerFor(settings))
     , everything_tracker_(everythingTrackerFor(settings, image_to_lab))
     , controller_(settings.control)
+    , field_modes_(settings.field)
     , frame_watchdog_(frame_watchdog) {
     frame_watchdog_.restart(SteadyClock::now());
     detections_.reserve(1024);
@@ -103,6 +104,7 @@ LoopCore::LoopCore(coils::CoilDriver& coils, coils::FieldCommander field_command
     trail_capacity_ = kTrailCapacity;
     telemetry_.mode = modeName(settings.control.mode);
     telemetry_.phase = phaseName(control::ControlPhase::Idle);
+    telemetry_.field_mode = toString(settings.field.mode);
 }
 
 void LoopCore::handle(const LoopCommand& command, const camera::Frame& current_frame) {
@@ -146,6 +148,7 @@ void LoopCore::handle(const LoopCommand& command, const camera::Frame& current_f
                        // stalled fails again at the watchdog's next look.
                        fault_.reset();
                        stalled_ = false;
+                       field_modes_.stopped();  // a script plays again from its start
                        setMessage("");
                    },
                    [&](const Disarm&) {
@@ -164,6 +167,11 @@ void LoopCore::handle(const LoopCommand& command, const camera::Frame& current_f
                        applyTrackingSettings(tracking);
                    },
                    [&](const UpdateTrackingSettings& c) { applyTrackingSettings(c.settings); },
+                   [&](const SetFieldMode& c) {
+                       settings_.field = c.settings;
+                       field_modes_.set(c.settings, c.script);
+                       telemetry_.field_mode = toString(c.settings.mode);
+                   },
                },
                command);
 }
@@ -404,7 +412,8 @@ const TelemetrySample& LoopCore::steer(const camera::Frame& frame, SteadyTime av
     FieldOffReason reason = FieldOffReason::None;
     control::ControlOutput out{};
     const bool have_robot = tracked || update.status == vision::TrackStatus::Coasting;
-    if (have_robot && has_goal_) {
+    const FieldMode field_mode = field_modes_.mode();
+    if (steersARobot(field_mode) && have_robot && has_goal_) {
         control::ControlInput in;
         in.time_s = frame.source_time_s;
         in.robot_position_um = t.robot_um;
@@ -437,8 +446,11 @@ const TelemetrySample& LoopCore::steer(const camera::Frame& frame, SteadyTime av
             t.velocity_um_s = image_to_lab_.displacementToLab(update.velocity_px_s);
     }
 
+    FieldVector_mT desired_mT = out.field_mT;
     if (!armed_)
         reason = disarmed_because_;
+    else if (!steersARobot(field_mode))
+        reason = openLoopField(t, desired_mT);
     else if (update.status == vision::TrackStatus::NoSelection)
         reason = FieldOffReason::NoSelection;
     else if (update.status == vision::TrackStatus::Lost)
@@ -449,6 +461,8 @@ const TelemetrySample& LoopCore::steer(const camera::Frame& frame, SteadyTime av
         reason = FieldOffReason::GoalDone;
     else if (!out.field_on)
         reason = FieldOffReason::TrackCoasting;
+    if (reason == FieldOffReason::None && field_mode == FieldMode::ClosedLoopRolling)
+        desired_mT = field_modes_.rollAlong(out.field_mT, frame.source_time_s);
 
     // 4. Command the coils.
     // The slew limit counts the source's time between commands, not the wall clock: in
@@ -458,7 +472,7 @@ const TelemetrySample& LoopCore::steer(const camera::Frame& frame, SteadyTime av
                                 ? std::max(0.0, frame.source_time_s - *last_command_source_time_s_)
                                 : 0.0;
         const auto dt = std::chrono::duration_cast<SteadyClock::duration>(Seconds(dt_s));
-        const coils::CommandedCurrents c = field_commander_.command(out.field_mT, dt);
+        const coils::CommandedCurrents c = field_commander_.command(desired_mT, dt);
         if (Result<void> r = coils_.apply(c.currents_A); !r) {
             commandFailed(r.error());
             reason = FieldOffReason::CoilFault;
@@ -467,15 +481,26 @@ const TelemetrySample& LoopCore::steer(const camera::Frame& frame, SteadyTime av
         } else {
             t.currents_commanded_A = c.currents_A;
             t.field_commanded_mT = c.achieved_lab_mT;
-            last_field_mT_ = c.achieved_lab_mT;
+            // Closed-loop rolling steers by the rolling heading: that is the "field" whose
+            // angle to the velocity the controller learns as the offset.
+            last_field_mT_ =
+                field_mode == FieldMode::ClosedLoopRolling
+                    ? field_modes_.rollingHeadingVector(settings_.control.field_magnitude_mT)
+                    : c.achieved_lab_mT;
         }
     } else {
         commandZero();
+        if (reason != FieldOffReason::ScriptEnded)
+            field_modes_.stopped();  // (an ended script stays ended until the next Arm)
     }
+
     last_command_source_time_s_ = frame.source_time_s;
     t.armed = armed_;
     t.field_on = reason == FieldOffReason::None;
     t.field_off_reason = reason;
+    const RotatingFieldWaveform* waveform = t.field_on ? field_modes_.rendered() : nullptr;
+    t.rolling_alpha_rad = waveform ? waveform->alpha_rad : 0.0;
+    t.rolling_frequency_Hz = waveform ? waveform->frequency_Hz : 0.0;
     t.loop_latency_ms = Milliseconds(SteadyClock::now() - available_at).count();
     latencies_.add(t.loop_latency_ms);
 
@@ -489,6 +514,13 @@ const TelemetrySample& LoopCore::steer(const camera::Frame& frame, SteadyTime av
         t.truth_offset_rad = robot.moment_offset_rad;
     }
     return t;
+}
+
+FieldOffReason LoopCore::openLoopField(TelemetrySample& t, FieldVector_mT& desired_mT) {
+    const FieldModePlayer::OpenLoopField f = field_modes_.openLoop(t.t_s);
+    t.phase = f.phase;
+    desired_mT = f.field_mT;
+    return f.off;
 }
 
 void LoopCore::observe(const camera::Frame& frame) {

@@ -64,6 +64,16 @@ struct EnumNames<sim::SimulatedColor> {
         {{sim::SimulatedColor::Mono8, "mono8"}, {sim::SimulatedColor::Bgr8, "bgr8"}}};
 };
 
+template <>
+struct EnumNames<FieldMode> {
+    static constexpr std::array<std::pair<FieldMode, std::string_view>, 5> kNames{
+        {{FieldMode::ClosedLoop, "closed-loop"},
+         {FieldMode::Manual, "manual"},
+         {FieldMode::Rolling, "rolling"},
+         {FieldMode::ClosedLoopRolling, "closed-loop-rolling"},
+         {FieldMode::Scripted, "scripted"}}};
+};
+
 template <class E>
 constexpr bool kIsNamedEnum = requires {
     EnumNames<E>::kNames;

@@ -225,6 +225,7 @@ std::string toJson(const PipelineSettings& s) {
     writeSection(root, "control", s.control, [](auto& v, auto& x) { controlFields(v, x); });
     writeSection(root, "coils", s.coils, [](auto& v, auto& x) { coilFields(v, x); });
     writeSection(root, "loop", s.loop, [](auto& v, auto& x) { loopFields(v, x); });
+    writeSection(root, "field", s.field, [](auto& v, auto& x) { fieldModeFields(v, x); });
     return root.dump(2);
 }
 
@@ -235,19 +236,20 @@ Result<PipelineSettings> settingsFromJson(const std::string& text,
         const json root = json::parse(text);
         if (!root.is_object())
             throw BadKey("settings: expected a JSON object at the top");
-        static constexpr std::array<std::string_view, 8> kSections{"microsteer_settings_version",
+        static constexpr std::array<std::string_view, 9> kSections{"microsteer_settings_version",
                                                                    "source",
                                                                    "simulation",
                                                                    "detector",
                                                                    "tracking",
                                                                    "control",
                                                                    "coils",
-                                                                   "loop"};
+                                                                   "loop",
+                                                                   "field"};
         for (const auto& [key, unused] : root.items()) {
             if (std::find(kSections.begin(), kSections.end(), key) == kSections.end())
                 throw BadKey(key +
                              ": unknown section (valid: source, simulation, detector, "
-                             "tracking, control, coils, loop)");
+                             "tracking, control, coils, loop, field)");
         }
         if (const auto version = root.find("microsteer_settings_version");
             version != root.end() && *version != json(kSettingsVersion)) {
@@ -277,6 +279,7 @@ Result<PipelineSettings> settingsFromJson(const std::string& text,
         readSection(root, "control", s.control, [](auto& v, auto& x) { controlFields(v, x); });
         readSection(root, "coils", s.coils, [](auto& v, auto& x) { coilFields(v, x); });
         readSection(root, "loop", s.loop, [](auto& v, auto& x) { loopFields(v, x); });
+        readSection(root, "field", s.field, [](auto& v, auto& x) { fieldModeFields(v, x); });
     } catch (const json::parse_error& e) {
         return makeError(ErrorCategory::InvalidArgument, std::string("settings JSON: ") + e.what());
     } catch (const std::exception& e) {

@@ -1,5 +1,7 @@
 #include "microsteer/pipeline/TrialHarness.h"
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -69,9 +71,33 @@ double distanceToPolyline_um(LabVec_um p, std::span<const LabVec_um> line) {
     return best;
 }
 
+double rollingSpeed_um_s(const TrialConfig& config) {
+    const sim::SimulationSettings world;
+    return world.rolling_efficiency * world.bead_radius_um * 2.0 * kPi *
+           config.rolling_frequency_Hz;
+}
+
+namespace {
+
+// Closed-loop rolling: a roller without fuel, the field mode, and the coils' axes turned
+// against the camera by `coil_rotation_rad` (a camera mount no one measured).
+void setUpRolling(const TrialConfig& config, double coil_rotation_rad, PipelineSettings& settings) {
+    settings.simulation.speed_um_s = 0.0;
+    const Eigen::Matrix3d turn =
+        Eigen::AngleAxisd(coil_rotation_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    settings.simulation.actuation_mT_per_A = turn * sim::idealPairsActuationMatrix();
+    settings.field.mode = FieldMode::ClosedLoopRolling;
+    settings.field.rolling_amplitude_mT = config.rolling_amplitude_mT;
+    settings.field.rolling_frequency_Hz = config.rolling_frequency_Hz;
+}
+
+}  // namespace
+
 TrialResult runTrial(const TrialConfig& config, int index, std::vector<double>& latencies_ms) {
-    if (config.speed_um_s <= 0.0)
+    if (config.speed_um_s <= 0.0 && !config.rolling)
         throw std::invalid_argument("speed must be positive");
+    if (config.rolling && !(config.rolling_frequency_Hz > 0.0 && config.rolling_amplitude_mT > 0.0))
+        throw std::invalid_argument("rolling needs a positive frequency and amplitude");
     if (config.fps <= 0.0)
         throw std::invalid_argument("fps must be positive");
     TrialResult result;
@@ -103,6 +129,15 @@ TrialResult runTrial(const TrialConfig& config, int index, std::vector<double>& 
 
     settings.control = control::ControllerSettings::forMode(config.mode);
     settings.control.planner_enabled = false;
+    const double speed_um_s = config.rolling ? rollingSpeed_um_s(config) : config.speed_um_s;
+    if (config.rolling) {
+        // Drawn only for rolling trials, so the other trials' geometry stays as it was.
+        const double coil_rotation_rad = angle(rng);
+        setUpRolling(config, coil_rotation_rad, settings);
+        // The rolling heading comes out turned by the coil rotation; the controller's offset
+        // (angle of the commanded heading minus angle of the velocity) is its negative.
+        result.true_offset_deg = radToDeg(-coil_rotation_rad);
+    }
 
     // The task: a target at a fixed distance in a random direction that stays in view, or an
     // S curve through the centre.
@@ -118,7 +153,7 @@ TrialResult runTrial(const TrialConfig& config, int index, std::vector<double>& 
         }
         if (!placed)
             throw std::invalid_argument("the target distance does not fit in the view");
-        result.straight_line_s = config.distance_um / config.speed_um_s;
+        result.straight_line_s = config.distance_um / speed_um_s;
     } else {
         bool placed = false;
         for (int attempt = 0; attempt < 200 && !placed; ++attempt) {
@@ -132,7 +167,7 @@ TrialResult runTrial(const TrialConfig& config, int index, std::vector<double>& 
         if (!placed)
             throw std::invalid_argument("the path does not fit in the view");
         target = drawn_path.back();
-        result.straight_line_s = polylineLength_um(drawn_path) / config.speed_um_s;
+        result.straight_line_s = polylineLength_um(drawn_path) / speed_um_s;
     }
     world.start_position_um = start;
 
@@ -147,7 +182,8 @@ TrialResult runTrial(const TrialConfig& config, int index, std::vector<double>& 
         return result;
     }
     const GroundTruth& truth0 = *runner.lastFrame()->ground_truth;
-    result.true_offset_deg = radToDeg(truth0.particles.front().moment_offset_rad);
+    if (!config.rolling)
+        result.true_offset_deg = radToDeg(truth0.particles.front().moment_offset_rad);
     const double diameter_px = image_to_lab.toPixels(2.0 * world.bead_radius_um);
     runner.post(SelectRobotAt{image_to_lab.toPixels(truth0.particles.front().position_um),
                               2.0 * diameter_px});

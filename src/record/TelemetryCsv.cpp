@@ -49,7 +49,8 @@ std::string telemetryCsvHeader(bool ground_truth) {
     for (int i = 1; i <= 6; ++i)
         h += ",i" + std::to_string(i) + "_meas_A";
     h += ",target_x_um,target_y_um,node_index,node_count,distance_to_goal_um,mode,phase,armed,"
-         "field_on,field_off_reason,offset_deg,offset_confidence,heading_snr,latency_ms";
+         "field_on,field_off_reason,offset_deg,offset_confidence,heading_snr,latency_ms,"
+         "field_mode,rolling_alpha_deg,rolling_frequency_Hz";
     if (ground_truth)
         h += ",truth_x_um,truth_y_um,truth_heading_deg,truth_offset_deg";
     h += '\n';
@@ -115,6 +116,13 @@ void appendTelemetryCsvRow(const TelemetrySample& s, std::optional<std::uint64_t
     cell(line, s.offset_confidence);
     cell(line, s.heading_snr);
     cell(line, s.loop_latency_ms);
+    cell(line, s.field_mode);
+    if (s.rolling_frequency_Hz > 0.0) {
+        cell(line, s.rolling_alpha_rad * kDegPerRad);
+        cell(line, s.rolling_frequency_Hz);
+    } else {
+        emptyCells(line, 2);
+    }
     if (ground_truth) {
         if (s.has_truth) {
             cell(line, s.truth_robot_um.x);

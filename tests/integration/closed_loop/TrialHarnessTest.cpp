@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 namespace microsteer::pipeline {
 namespace {
 
@@ -43,6 +45,28 @@ TEST(TrialHarness, AdaptiveFollowsAnSCurveCloserThanThePaperMode) {
     EXPECT_GT(adaptive.path_samples, 0);
     EXPECT_LE(adaptive.path_rms_um, 3.0);
     EXPECT_LT(adaptive.path_rms_um, paper.path_rms_um);
+}
+
+TEST(TrialHarness, ClosedLoopRollingReachesTargetsAndLearnsTheTurnedCoilAxes) {
+    TrialConfig config;
+    config.task = TrialTask::Target;
+    config.rolling = true;
+    config.seed = 300;
+    config.distance_um = 40.0;
+    config.hold_s = 3.0;
+    std::vector<TrialResult> results;
+    std::vector<double> latencies;
+    for (int i = 0; i < 2; ++i)
+        results.push_back(runTrial(config, i, latencies));
+    for (const TrialResult& r : results) {
+        EXPECT_TRUE(r.success) << "trial " << r.index << ": " << r.failure;
+        EXPECT_LE(r.time_ratio, 2.0);
+        // The offset it steered with is the coils' rotation against the camera.
+        EXPECT_NEAR(std::remainder(r.final_offset_estimate_deg - r.true_offset_deg, 360.0), 0.0,
+                    25.0);
+    }
+    // The bead has no fuel: the straight-line time is at the rolling speed (2.2 um/s at 1.5 Hz).
+    EXPECT_NEAR(results[0].straight_line_s, 40.0 / rollingSpeed_um_s(config), 1e-9);
 }
 
 TEST(TrialHarness, DistanceToPolylineMeasuresTheCrossTrackError) {

@@ -25,6 +25,7 @@ enum class FieldOffReason : std::uint8_t {
     GoalDone,       // path finished with "stop at the end"
     CameraStalled,  // no new frame within the frame watchdog's deadline; arm again to go on
     LoopFailed,     // something on the loop thread failed; the coils were zeroed first
+    ScriptEnded,    // scripted mode: the script reached its `end` action
 };
 
 // The selected robot's tracking state in this frame.
@@ -46,7 +47,12 @@ struct TelemetrySample {
     LabVec_um velocity_um_s{};
 
     // Control.
-    std::string_view mode{};   // "paper" | "adaptive" (a static string)
+    std::string_view mode{};  // "paper" | "adaptive" (a static string)
+    // The field mode (pipeline::FieldMode's name, a static string) and, while a rotating
+    // field plays, its heading alpha and frequency (the lab firmware's parameters).
+    std::string_view field_mode{};
+    double rolling_alpha_rad{0.0};
+    double rolling_frequency_Hz{0.0};
     std::string_view phase{};  // the controller's phase name (a static string)
     bool has_target{false};
     LabVec_um target_um{};  // the point currently steered to (target, node or aim point)

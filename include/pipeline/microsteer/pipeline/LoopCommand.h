@@ -4,11 +4,14 @@
 // acts at once, from the calling thread (ClosedLoop::emergencyStop).
 
 #include <limits>
+#include <memory>
 #include <variant>
 #include <vector>
 
 #include "microsteer/control/ControllerSettings.h"
 #include "microsteer/core/Vec2.h"
+#include "microsteer/pipeline/FieldModeSettings.h"
+#include "microsteer/pipeline/FieldScript.h"
 #include "microsteer/pipeline/PipelineSettings.h"
 #include "microsteer/vision/DetectorSettings.h"
 
@@ -42,8 +45,16 @@ struct UpdateTrackingSettings {
     TrackingSettings settings;
 };
 
-using LoopCommand =
-    std::variant<SelectRobotAt, ClearSelection, SetTarget, SetPath, ClearGoal, Arm, Disarm,
-                 UpdateControllerSettings, UpdateDetectorSettings, UpdateTrackingSettings>;
+// A field mode and its parameters (the manual direction as the user turns it, a new rolling
+// frequency...). Scripted mode plays `script`, read from its file before it is posted: the
+// loop never reads a file. Changing only parameters keeps the rotating field's phase.
+struct SetFieldMode {
+    FieldModeSettings settings;
+    std::shared_ptr<const FieldScript> script{};
+};
+
+using LoopCommand = std::variant<SelectRobotAt, ClearSelection, SetTarget, SetPath, ClearGoal, Arm,
+                                 Disarm, UpdateControllerSettings, UpdateDetectorSettings,
+                                 UpdateTrackingSettings, SetFieldMode>;
 
 }  // namespace microsteer::pipeline

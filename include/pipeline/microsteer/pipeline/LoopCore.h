@@ -17,6 +17,7 @@
 #include "microsteer/control/SteeringController.h"
 #include "microsteer/core/ImageToLab.h"
 #include "microsteer/core/Telemetry.h"
+#include "microsteer/pipeline/FieldModePlayer.h"
 #include "microsteer/pipeline/FrameRateMeter.h"
 #include "microsteer/pipeline/FrameWatchdog.h"
 #include "microsteer/pipeline/LatencyWindow.h"
@@ -88,6 +89,9 @@ class LoopCore {
     // refused one clears the goal and says why in the message.
     void setGoal(control::Goal goal, const camera::Frame& current_frame);
     void setMessage(std::string text) { message_ = std::move(text); }
+    // Step 3 of steer() for the modes without a robot to steer (manual, rolling, scripted):
+    // the field they apply, and why it is off when it is.
+    FieldOffReason openLoopField(TelemetrySample& t, FieldVector_mT& desired_mT);
 
     coils::CoilDriver& coils_;
     coils::FieldCommander field_commander_;
@@ -98,6 +102,7 @@ class LoopCore {
     vision::RobotTracker robot_tracker_;
     vision::MultiObjectTracker everything_tracker_;
     control::SteeringController controller_;
+    FieldModePlayer field_modes_;
 
     std::vector<vision::Detection> detections_;
     std::uint64_t detections_frame_{~0ULL};

@@ -8,6 +8,7 @@
 #include "microsteer/camera/GenicamSettings.h"
 #include "microsteer/coils/CurrentLimits.h"
 #include "microsteer/control/ControllerSettings.h"
+#include "microsteer/pipeline/FieldModeSettings.h"
 #include "microsteer/sim/SimulationSettings.h"
 #include "microsteer/vision/DetectorSettings.h"
 
@@ -75,6 +76,7 @@ struct PipelineSettings {
     control::ControllerSettings control{};
     CoilSettings coils{};
     LoopThreadSettings loop{};
+    FieldModeSettings field{};  // what the loop does with the coils (docs/control.md)
 };
 
 }  // namespace microsteer::pipeline

@@ -194,6 +194,25 @@ void loopFields(V& v, S& s) {
     v("loop_priority", s.loop_priority, SettingRange{2.0, 98.0, ""});
 }
 
+template <class V, class S>
+void fieldModeFields(V& v, S& s) {
+    v("mode", s.mode);
+    v("manual_direction_deg", s.manual_direction_deg, SettingRange{-360.0, 360.0, "deg"});
+    // The coil limits apply on top (a larger request is scaled down, its direction kept).
+    v("manual_magnitude_mT", s.manual_magnitude_mT, SettingRange{0.0, 50.0, "mT"});
+    v("manual_z_mT", s.manual_z_mT, SettingRange{-50.0, 50.0, "mT"});
+    v("rolling_amplitude_mT", s.rolling_amplitude_mT, SettingRange{0.0, 50.0, "mT"});
+    // Below half the frame rate as well (the loop renders the field once per frame).
+    v("rolling_frequency_Hz", s.rolling_frequency_Hz, SettingRange{0.0, 1000.0, "Hz"});
+    v("rolling_alpha_deg", s.rolling_alpha_deg, SettingRange{-360.0, 360.0, "deg"});
+    v("rolling_gamma_deg", s.rolling_gamma_deg, SettingRange{0.0, 180.0, "deg"});
+    v("rolling_psi_deg", s.rolling_psi_deg, SettingRange{0.0, 90.0, "deg"});
+    v("rolling_turn_rate_deg_s", s.rolling_turn_rate_deg_s, SettingRange{1.0, 36000.0, "deg/s"});
+    v("rolling_amplitude_rate_mT_s", s.rolling_amplitude_rate_mT_s,
+      SettingRange{0.01, 10000.0, "mT/s"});
+    v("script_file", s.script_file);
+}
+
 // Every section in file order, with v.section(name) before its fields.
 template <class V, class P>
 void visitSettings(V& v, P& s) {
@@ -211,6 +230,8 @@ void visitSettings(V& v, P& s) {
     coilFields(v, s.coils);
     v.section("loop");
     loopFields(v, s.loop);
+    v.section("field");
+    fieldModeFields(v, s.field);
 }
 
 }  // namespace microsteer::pipeline

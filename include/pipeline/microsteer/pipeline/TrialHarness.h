@@ -39,7 +39,17 @@ struct TrialConfig {
     double arrival_um{5.0};      // the robot has arrived when this close (ground truth)
     double timeout_factor{3.0};  // success means arrival within this times the straight-line time
     double hold_s{10.0};         // how long the hold is measured after arrival
+    // Closed-loop rolling (`trials --mode rolling`): a fuel-free bead (no self-propulsion)
+    // rolled by a rotating field whose heading the controller chooses, with the coil axes
+    // turned against the camera by a random angle per trial (the offset it must learn). The
+    // straight-line time is distance / the synchronous rolling speed ε a 2π f.
+    bool rolling{false};
+    double rolling_amplitude_mT{2.0};
+    double rolling_frequency_Hz{1.5};
 };
+
+// The speed a bead of the simulated world rolls at below step-out: ε a 2π f.
+double rollingSpeed_um_s(const TrialConfig& config);
 
 struct TrialResult {
     int index{0};
