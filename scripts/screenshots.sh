@@ -11,7 +11,8 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 build=${1:-$root/build}
 out=$root/docs/images
 app=$build/ui/microsteer
-for exe in "$app" "$build/tests/gui/gui_window_truth" "$build/tests/gui/gui_closed_loop_window"; do
+for exe in "$app" "$build/tests/gui/gui_window_truth" "$build/tests/gui/gui_closed_loop_window" \
+  "$build/tests/gui/gui_field_modes"; do
   [[ -x $exe ]] || { echo "screenshots: $exe is not built (ninja -C $build)" >&2; exit 1; }
 done
 mkdir -p "$out"
@@ -26,6 +27,8 @@ display "$app" --screenshot "$out/main-window.png" --quit-after 4
 display "$app" --source file:/nonexistent/microsteer/run.avi \
   --screenshot "$out/start-up-failure.png" --quit-after 3
 MICROSTEER_SCREENSHOTS=$out display "$build/tests/gui/gui_window_truth" -silent
+# The Control dock's field modes (manual compass, rolling, a loaded script), on a fake loop.
+MICROSTEER_SCREENSHOTS=$out display "$build/tests/gui/gui_field_modes" -silent
 # Clicking the fast-running simulated robot through a real X server can miss: try up to 3 times.
 for attempt in 1 2 3; do
   MICROSTEER_SCREENSHOTS=$out display "$build/tests/gui/gui_closed_loop_window" -silent \

@@ -16,11 +16,15 @@ add_library(microsteer_ui STATIC
   CoilBackendChoice.cpp
   CoilBackendChoice.h
   CoilsPanel.cpp
+  CompassWidget.cpp
+  CompassWidget.h
   CoilsPanel.h
   ControlPanel.cpp
   ControlPanel.h
   CurrentBars.cpp
   CurrentBars.h
+  FieldModeBox.cpp
+  FieldModeBox.h
   FrameImage.cpp
   FrameImage.h
   LoopPort.h

@@ -153,6 +153,16 @@ void ClosedLoopPort::applyControllerSettings(const control::ControllerSettings& 
     post(pipeline::UpdateControllerSettings{settings});
 }
 
+void ClosedLoopPort::applyFieldMode(const pipeline::FieldModeSettings& settings,
+                                    std::shared_ptr<const pipeline::FieldScript> script) {
+    {
+        const std::lock_guard lock(mutex_);
+        settings_.field = settings;
+        field_script_ = script;
+    }
+    post(pipeline::SetFieldMode{settings, std::move(script)});
+}
+
 void ClosedLoopPort::applyTrackingSettings(const pipeline::TrackingSettings& settings) {
     {
         const std::lock_guard lock(mutex_);
@@ -347,6 +357,8 @@ void ClosedLoopPort::runRestart(const Job& job) {
         if (!cancelled(job.id)) {
             loop_ = std::move(loop);
             world_ = std::move(world);
+            // The loop started in the field mode of its settings; a script is not a setting.
+            loop_->post(pipeline::SetFieldMode{settings_.field, field_script_});
             settings_.tracking = started.tracking;
             startup_report_ = std::move(startup.report);
             state_.loop = PortState::Loop::Running;

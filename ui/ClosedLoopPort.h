@@ -56,6 +56,8 @@ class ClosedLoopPort : public LoopPort {
     void stop() override;
     pipeline::PipelineSettings settings() const override;
     void applyControllerSettings(const control::ControllerSettings& settings) override;
+    void applyFieldMode(const pipeline::FieldModeSettings& settings,
+                        std::shared_ptr<const pipeline::FieldScript> script) override;
     void applyTrackingSettings(const pipeline::TrackingSettings& settings) override;
     bool resetSimulatedRobot() override;
     std::string startupReport() const override;
@@ -104,6 +106,8 @@ class ClosedLoopPort : public LoopPort {
     // The last snapshot of a loop that was stopped, so the view keeps its last frame.
     std::shared_ptr<const pipeline::LoopSnapshot> last_snapshot_;
     pipeline::PipelineSettings settings_;
+    // The script scripted mode plays; posted again to every loop a restart starts.
+    std::shared_ptr<const pipeline::FieldScript> field_script_;
     // What the last start did with the tracking settings (StartupTracking).
     std::string startup_report_;
     PortState state_;

@@ -1,5 +1,7 @@
 #include "ControlPanel.h"
 
+#include "FieldModeBox.h"
+
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
@@ -101,6 +103,10 @@ ControlPanel::ControlPanel(LoopPort& loop, QWidget* parent)
     planner_->setObjectName("planner");
     planner_->setToolTip(tr("Targets only: plan a path around the other particles"));
     form->addRow(QString(), planner_);
+
+    field_modes_ = new FieldModeBox(loop, this);
+    field_modes_->setObjectName("fieldModes");
+    layout->addWidget(field_modes_);
 
     auto* buttons = new QHBoxLayout;
     auto* arm = new QPushButton(tr("Arm"), this);

@@ -13,6 +13,7 @@
 #include "PortState.h"
 #include "microsteer/core/Result.h"
 #include "microsteer/core/Vec2.h"
+#include "microsteer/pipeline/FieldScript.h"
 #include "microsteer/pipeline/LoopSnapshot.h"
 #include "microsteer/pipeline/PipelineSettings.h"
 
@@ -59,6 +60,9 @@ class LoopPort {
     virtual pipeline::PipelineSettings settings() const = 0;
     // Live changes the loop applies at its next frame.
     virtual void applyControllerSettings(const control::ControllerSettings& settings) = 0;
+    // The field mode and its parameters, and in scripted mode the script (already read).
+    virtual void applyFieldMode(const pipeline::FieldModeSettings& settings,
+                                std::shared_ptr<const pipeline::FieldScript> script) = 0;
     // The detector and the selected robot's search region (the Tracking panel).
     virtual void applyTrackingSettings(const pipeline::TrackingSettings& settings) = 0;
     // With the simulated world: puts the robot back in the middle of the view (nothing when the

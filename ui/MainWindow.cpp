@@ -23,6 +23,7 @@
 #include "CoilsPanel.h"
 #include "ControlPanel.h"
 #include "CurrentBars.h"
+#include "FieldModeBox.h"
 #include "LastSession.h"
 #include "PlotsPanel.h"
 #include "RecordControl.h"
@@ -712,6 +713,7 @@ bool MainWindow::importSettingsFrom(const QString& path) {
     session_error_.clear();
     updateBanner();
     control_->setSettings(done->settings.control);
+    control_->fieldModes().setSettings(done->settings.field);
     tracking_->setSettings(done->settings.tracking);
     source_->setSettings(done->settings);
     coils_->setSettings(done->settings.coils);

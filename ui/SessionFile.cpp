@@ -45,6 +45,8 @@ Result<ImportOutcome> importSettings(LoopPort& loop, const QString& path) {
     } else {
         loop.applyControllerSettings(outcome.settings.control);
         loop.applyTrackingSettings(outcome.settings.tracking);
+        // A script is a file to open, not a setting: an imported scripted mode waits for one.
+        loop.applyFieldMode(outcome.settings.field, nullptr);
     }
     return outcome;
 }

@@ -23,6 +23,7 @@ microsteer_add_qtest(gui_view_transform SOURCES ViewTransformTest.cpp)
 microsteer_add_qtest(gui_overlay_painter SOURCES OverlayPainterTest.cpp)
 microsteer_add_qtest(gui_main_window SOURCES MainWindowTest.cpp FakeLoop.h LIBS opencv_imgproc)
 microsteer_add_qtest(gui_panels SOURCES PanelsTest.cpp FakeLoop.h LIBS opencv_imgproc)
+microsteer_add_qtest(gui_field_modes SOURCES FieldModePanelTest.cpp FakeLoop.h LIBS opencv_imgproc)
 microsteer_add_qtest(gui_tracking_panel SOURCES TrackingPanelTest.cpp FakeLoop.h
   LIBS opencv_imgproc opencv_videoio)
 microsteer_add_qtest(gui_record SOURCES RecordTest.cpp)

@@ -50,6 +50,12 @@ class FakeLoop : public LoopPort {
     void applyControllerSettings(const control::ControllerSettings& s) override {
         session.control = s;
     }
+    void applyFieldMode(const pipeline::FieldModeSettings& s,
+                        std::shared_ptr<const pipeline::FieldScript> script) override {
+        session.field = s;
+        field_script = std::move(script);
+        ++field_mode_count;
+    }
     void applyTrackingSettings(const pipeline::TrackingSettings& s) override {
         session.tracking = s;
     }
@@ -75,6 +81,8 @@ class FakeLoop : public LoopPort {
     }
 
     pipeline::PipelineSettings session;
+    std::shared_ptr<const pipeline::FieldScript> field_script;  // the last one applied
+    int field_mode_count{0};
     int restart_count{0};
     // Every restart's settings, oldest first; set restart_error to make restarts fail.
     std::vector<pipeline::PipelineSettings> restarts;
