@@ -61,6 +61,7 @@ QWidget* formPage(QStackedWidget* pages, QFormLayout*& form) {
 
 FieldModeBox::FieldModeBox(LoopPort& loop, QWidget* parent)
     : QWidget(parent), loop_(loop), base_(loop.settings().field) {
+    setToolTip(tr("What the coils do once armed, and each mode's parameters"));
     auto* layout = new QVBoxLayout(this);
     layout->setContentsMargins(0, 0, 0, 0);
     auto* top = new QFormLayout;
@@ -128,6 +129,7 @@ FieldModeBox::FieldModeBox(LoopPort& loop, QWidget* parent)
     form->addRow(open);
     script_label_ = new QLabel(tr("No script"), pages_->widget(kScriptPage));
     script_label_->setObjectName("scriptStatus");
+    script_label_->setToolTip(tr("The script that plays once armed, or why a file was refused"));
     script_label_->setWordWrap(true);
     form->addRow(script_label_);
     connect(open, &QPushButton::clicked, this, &FieldModeBox::chooseScript);

@@ -32,6 +32,7 @@ class FieldModeBox : public QWidget {
     // Reads a script and, when it parses, plays it in scripted mode; false and the message
     // on the panel when it does not. (The Open button asks for the file, then calls this.)
     bool loadScript(const QString& path);
+    bool hasScript() const { return script_ != nullptr; }
 
   private:
     void apply();

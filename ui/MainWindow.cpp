@@ -601,6 +601,12 @@ std::optional<QString> MainWindow::armBlocker() const {
     if (!current)
         return tr("Cannot arm: no loop is running (%1). Press Start in the Source panel.")
             .arg(status_.fps_text);
+    // Manual, rolling and scripted fields need no robot: they apply what they are told.
+    const pipeline::FieldMode field_mode = control_->fieldModes().settings().mode;
+    if (field_mode == pipeline::FieldMode::Scripted && !control_->fieldModes().hasScript())
+        return tr("Cannot arm: no script. Open one in the Control panel first.");
+    if (!pipeline::steersARobot(field_mode))
+        return std::nullopt;
     if (!robotSelected(*shown_) && !pending_select_)
         return tr("Cannot arm: no robot is selected. Left-click the robot in the video first.");
     const bool has_goal =

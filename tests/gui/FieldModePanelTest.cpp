@@ -6,6 +6,7 @@
 #include <QDockWidget>
 #include <QDoubleSpinBox>
 #include <QLabel>
+#include <QPushButton>
 #include <QStandardPaths>
 #include <QTemporaryDir>
 #include <QtTest>
@@ -112,6 +113,19 @@ class FieldModePanelTest : public QObject {
         QCOMPARE(loop_->field_script->actions.size(), std::size_t{3});
         QVERIFY(status->text().contains("3 actions, 5.0 s"));
         savePanel("control-scripted.png");
+    }
+
+    void openLoopModesArmWithoutARobotButAScriptIsNeeded() {
+        auto* arm = window_->controlPanel()->findChild<QPushButton*>("armButton");
+        QVERIFY(arm);
+        chooseMode(pipeline::FieldMode::Scripted);
+        arm->click();
+        QVERIFY(!loop_->armed);
+        auto* readiness = window_->controlPanel()->findChild<QLabel*>("armReadiness");
+        QVERIFY2(readiness->text().contains("no script"), qPrintable(readiness->text()));
+        chooseMode(pipeline::FieldMode::Manual);
+        arm->click();
+        QVERIFY(loop_->armed);  // no robot selected, no goal: manual needs neither
     }
 
   private:
