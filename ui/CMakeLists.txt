@@ -16,6 +16,8 @@ add_library(microsteer_ui STATIC
   CoilBackendChoice.cpp
   CoilBackendChoice.h
   CoilsPanel.cpp
+  CompassWidget.cpp
+  CompassWidget.h
   CoilsPanel.h
   ControlPanel.cpp
   ControlPanel.h
@@ -23,6 +25,8 @@ add_library(microsteer_ui STATIC
   CurrentBars.h
   EventLogView.cpp
   EventLogView.h
+  FieldModeBox.cpp
+  FieldModeBox.h
   FrameImage.cpp
   FrameImage.h
   LoopPort.h

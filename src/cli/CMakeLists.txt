@@ -8,6 +8,7 @@ add_executable(microsteer-cli
   DetectCommand.cpp
   EventPrinter.cpp
   FaultReport.cpp
+  FieldModeOptions.cpp
   FrameReader.cpp
   RecordingInput.cpp
   RunCommand.cpp

@@ -6,6 +6,7 @@ add_library(microsteer_core STATIC
   DeviceEventLog.cpp
   OverlayScene.cpp
   Result.cpp
+  RotatingField.cpp
   Telemetry.cpp
   ThreadPriority.cpp
 )

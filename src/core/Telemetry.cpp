@@ -16,6 +16,7 @@ std::string_view toString(FieldOffReason reason) {
         case FieldOffReason::CameraStalled: return "camera stalled";
         case FieldOffReason::LoopFailed: return "loop failed";
         case FieldOffReason::WrongHandedness: return "wrong handedness";
+        case FieldOffReason::ScriptEnded: return "script ended";
     }
     return "unknown";
 }

@@ -80,7 +80,10 @@ void LoopCore::setCameraToCoilFrame(const SetCameraToCoilFrame& frame) {
 }
 
 FieldOffReason LoopCore::watchHandedness(double time_s, bool tracked, FieldOffReason reason) {
-    if (!settings_.control.handedness_check || calibrating()) {
+    // Only where the commanded field is the heading the robot should take: a rotating field
+    // (rolling, scripted) turns while the robot does not, and the user turns a manual field.
+    if (!settings_.control.handedness_check || calibrating() ||
+        field_modes_.mode() != FieldMode::ClosedLoop) {
         handedness_.reset();
         return reason;
     }

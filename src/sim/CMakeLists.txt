@@ -3,6 +3,7 @@ add_library(microsteer_sim STATIC
   SimulationSettings.cpp
   CameraMount.cpp
   World.cpp
+  MagneticRoller.cpp
   BrightFieldRenderer.cpp
   SimulatedMicroscope.cpp
   SimulatedCoils.cpp

@@ -8,6 +8,7 @@ microsteer_add_gtest(microsteer_closed_loop_tests
     CliStallTest.cpp
     EventLogTest.cpp
     CameraFrameTest.cpp
+    CliFieldModesTest.cpp
     ${PROJECT_SOURCE_DIR}/tests/integration/coils_pty/ChildProcess.cpp
   LIBS microsteer_pipeline
   LABELS integration

@@ -19,6 +19,7 @@
 #include "microsteer/core/ImageToLab.h"
 #include "microsteer/core/Telemetry.h"
 #include "microsteer/pipeline/FrameCalibration.h"
+#include "microsteer/pipeline/FieldModePlayer.h"
 #include "microsteer/pipeline/FrameRateMeter.h"
 #include "microsteer/pipeline/FrameWatchdog.h"
 #include "microsteer/pipeline/LatencyWindow.h"
@@ -108,6 +109,9 @@ class LoopCore {
     // The live handedness check after the coils were commanded; returns the reason the field
     // is off now (WrongHandedness when it tripped: coils stopped, fault latched).
     FieldOffReason watchHandedness(double time_s, bool tracked, FieldOffReason reason);
+    // Step 3 of steer() for the modes without a robot to steer (manual, rolling, scripted):
+    // the field they apply, and why it is off when it is.
+    FieldOffReason openLoopField(TelemetrySample& t, FieldVector_mT& desired_mT);
 
     coils::CoilDriver& coils_;
     coils::FieldCommander field_commander_;
@@ -118,6 +122,7 @@ class LoopCore {
     vision::RobotTracker robot_tracker_;
     vision::MultiObjectTracker everything_tracker_;
     control::SteeringController controller_;
+    FieldModePlayer field_modes_;
 
     std::vector<vision::Detection> detections_;
     std::uint64_t detections_frame_{~0ULL};

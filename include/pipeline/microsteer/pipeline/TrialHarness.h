@@ -46,7 +46,17 @@ struct TrialConfig {
     double camera_rotation_deg{0.0};
     bool camera_mirror{false};
     bool calibrate_frame{false};
+    // Closed-loop rolling (`trials --mode rolling`): a fuel-free bead (no self-propulsion)
+    // rolled by a rotating field whose heading the controller chooses, with the coil axes
+    // turned against the camera by a random angle per trial (the offset it must learn). The
+    // straight-line time is distance / the synchronous rolling speed ε a 2π f.
+    bool rolling{false};
+    double rolling_amplitude_mT{2.0};
+    double rolling_frequency_Hz{1.5};
 };
+
+// The speed a bead of the simulated world rolls at below step-out: ε a 2π f.
+double rollingSpeed_um_s(const TrialConfig& config);
 
 struct TrialResult {
     int index{0};
