@@ -64,6 +64,12 @@ struct EnumNames<sim::SimulatedColor> {
         {{sim::SimulatedColor::Mono8, "mono8"}, {sim::SimulatedColor::Bgr8, "bgr8"}}};
 };
 
+template <>
+struct EnumNames<sim::MagneticModelKind> {
+    static constexpr std::array<std::pair<sim::MagneticModelKind, std::string_view>, 2> kNames{
+        {{sim::MagneticModelKind::Dipole, "dipole"}, {sim::MagneticModelKind::Induced, "induced"}}};
+};
+
 template <class E>
 constexpr bool kIsNamedEnum = requires {
     EnumNames<E>::kNames;

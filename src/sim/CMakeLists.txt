@@ -2,6 +2,8 @@
 add_library(microsteer_sim STATIC
   SimulationSettings.cpp
   World.cpp
+  MagneticModel.cpp
+  NearWall.cpp
   BrightFieldRenderer.cpp
   SimulatedMicroscope.cpp
   SimulatedCoils.cpp

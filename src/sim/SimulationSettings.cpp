@@ -65,6 +65,21 @@ void SimulationSettings::validate() const {
     require(viscosity_mPa_s > 0.0, "viscosity_mPa_s must be positive");
     require(std::isfinite(torque_gain_rad_per_s_mT) && torque_gain_rad_per_s_mT >= 0.0,
             "torque_gain_rad_per_s_mT must be >= 0");
+    require(
+        magnetic_model == MagneticModelKind::Dipole || magnetic_model == MagneticModelKind::Induced,
+        "magnetic_model must be dipole or induced");
+    require(std::isfinite(cap_nickel_nm) && cap_nickel_nm > 0.0 && cap_nickel_nm < 10000.0,
+            "cap_nickel_nm must be in (0, 10000)");
+    require(std::isfinite(cap_platinum_nm) && cap_platinum_nm >= 0.0 && cap_platinum_nm < 10000.0,
+            "cap_platinum_nm must be in [0, 10000)");
+    require(std::isfinite(nickel_saturation_kA_per_m) && nickel_saturation_kA_per_m > 0.0,
+            "nickel_saturation_kA_per_m must be positive");
+    require(!wall_gap_um || (std::isfinite(*wall_gap_um) && *wall_gap_um > 0.0),
+            "wall_gap_um must be positive");
+    // Denser than water: a bead that floats has no sedimentation height.
+    require(std::isfinite(bead_density_kg_m3) && bead_density_kg_m3 > 1000.0 &&
+                bead_density_kg_m3 < 25000.0,
+            "bead_density_kg_m3 must be in (1000, 25000)");
     require(internal_step_s >= 1e-6 && internal_step_s <= 0.01,
             "internal_step_s must be in [1e-6, 0.01] s");
     require(actuation_mT_per_A.allFinite(), "actuation matrix must be finite");

@@ -6,6 +6,7 @@
 
 #include "DeriveSeed.h"
 #include "microsteer/core/Angles.h"
+#include "microsteer/sim/NearWall.h"
 #include "microsteer/sim/StokesEinstein.h"
 
 namespace microsteer::sim {
@@ -24,6 +25,24 @@ double lagFactor(double step_s, double tau_s) {
     return tau_s > 0.0 ? 1.0 - std::exp(-step_s / tau_s) : 1.0;
 }
 
+// Swimmers carry the Ni + Pt cap, which sets how close to the wall they sediment.
+bool isCapped(ParticleKind kind) {
+    return kind == ParticleKind::Robot || kind == ParticleKind::OtherSwimmer;
+}
+
+struct WallFactors {
+    double translation{1.0};
+    double yaw{1.0};
+};
+
+WallFactors wallFactors(const SimulationSettings& s, ParticleKind kind, double radius_um) {
+    if (!s.near_wall) {
+        return {};
+    }
+    const double gap = wallGapOverRadius(s, radius_um, isCapped(kind));
+    return {parallelTranslationDragFactor(gap), normalAxisRotationDragFactor(gap)};
+}
+
 }  // namespace
 
 World::World(SimulationSettings settings)
@@ -34,6 +53,7 @@ World::World(SimulationSettings settings)
                              std::sqrt(step_s_ / 60.0))
     , offset_trend_per_step_rad_(degToRad(settings_.offset_steady_drift_deg_per_min) * step_s_ /
                                  60.0)
+    , magnetic_(settings_)
     , rng_(deriveSeed(settings_.seed, SeedStream::World)) {
     const LabVec_um view_max_um =
         settings_.imageToLab().toLab(PixelVec{settings_.width_px - 1.0, 0.0});
@@ -45,12 +65,14 @@ World::World(SimulationSettings settings)
 
 double World::translationalDiffusion_um2_s() const {
     return sim::translationalDiffusion_um2_s(settings_.bead_radius_um, settings_.temperature_C,
-                                             settings_.viscosity_mPa_s);
+                                             settings_.viscosity_mPa_s) /
+           wallFactors(settings_, ParticleKind::Robot, settings_.bead_radius_um).translation;
 }
 
 double World::rotationalDiffusion_rad2_s() const {
     return sim::rotationalDiffusion_rad2_s(settings_.bead_radius_um, settings_.temperature_C,
-                                           settings_.viscosity_mPa_s);
+                                           settings_.viscosity_mPa_s) /
+           wallFactors(settings_, ParticleKind::Robot, settings_.bead_radius_um).yaw;
 }
 
 bool World::isFree(LabVec_um p, double radius_um, double clearance_um) const {
@@ -70,10 +92,15 @@ void World::placeParticles() {
         Particle p;
         p.kind = kind;
         p.radius_um = radius_um;
+        const WallFactors wall = wallFactors(settings_, kind, radius_um);
+        p.translation_drag_factor = wall.translation;
+        p.yaw_drag_factor = wall.yaw;
         const double dt = sim::translationalDiffusion_um2_s(radius_um, settings_.temperature_C,
-                                                            settings_.viscosity_mPa_s);
+                                                            settings_.viscosity_mPa_s) /
+                          wall.translation;
         const double dr = sim::rotationalDiffusion_rad2_s(radius_um, settings_.temperature_C,
-                                                          settings_.viscosity_mPa_s);
+                                                          settings_.viscosity_mPa_s) /
+                          wall.yaw;
         p.sqrt_2Dt_dt = brownian * std::sqrt(2.0 * dt * step_s_);
         p.sqrt_2Dr_dt = brownian * std::sqrt(2.0 * dr * step_s_);
         return p;
@@ -187,8 +214,6 @@ void World::step() {
     field_.x += (field_target_.x - field_.x) * lag_factor_;
     field_.y += (field_target_.y - field_.y) * lag_factor_;
     field_.z += (field_target_.z - field_.z) * lag_factor_;
-    const double b_inplane_mT = std::hypot(field_.x, field_.y);
-    const double theta_b = std::atan2(field_.y, field_.x);
 
     // Soft repulsion (pairwise: a dozen particles, so O(N^2) is cheapest).
     const double closure = 1.0 / kRepulsionStepsPerTau;
@@ -225,10 +250,16 @@ void World::step() {
         }
         double dphi = p.turn_rate_rad_s * h;  // 0 for passive beads
         if (p.magnetic) {
-            dphi += settings_.torque_gain_rad_per_s_mT * b_inplane_mT *
-                    std::sin(theta_b - p.heading_rad - p.offset_rad) * h;
+            // The magnetic model (MagneticModel.h): torque, tilt and what the tilt does to
+            // the propulsion.
+            const MagneticResponse m =
+                magnetic_.respond(field_, p.heading_rad, p.offset_rad, p.yaw_drag_factor);
+            dphi += m.yaw_rate_rad_s * h;
+            p.propulsion_turn_rad = m.propulsion_turn_rad;
+            p.speed_factor = m.speed_factor;
         }
-        const LabVec_um propulsion = LabVec_um::fromAngle(p.heading_rad, p.speed_um_s * h);
+        const LabVec_um propulsion = LabVec_um::fromAngle(p.heading_rad + p.propulsion_turn_rad,
+                                                          p.speed_um_s * p.speed_factor * h);
         const double nx = normal_(rng_);
         const double ny = normal_(rng_);
         const double nphi = normal_(rng_);
@@ -300,8 +331,11 @@ void World::groundTruth(GroundTruth& out) const {
         t.id = static_cast<int>(i);
         t.kind = p.kind;
         t.position_um = p.position_um;
-        t.heading_rad = p.heading_rad;
-        t.moment_offset_rad = p.magnetic ? p.offset_rad : 0.0;
+        // What the camera sees: the in-plane direction of propulsion (the heading unless the
+        // field tilts the swimmer), and the moment's in-plane angle from it.
+        t.heading_rad = wrapAngle_rad(p.heading_rad + p.propulsion_turn_rad);
+        t.moment_offset_rad =
+            p.magnetic ? wrapAngle_rad(p.offset_rad - p.propulsion_turn_rad) : 0.0;
         t.radius_um = p.radius_um;
         const PixelVec px = geometry.toPixels(p.position_um);
         t.in_view = px.x >= -0.5 && px.x < w - 0.5 && px.y >= -0.5 && px.y < h - 0.5;

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "microsteer/core/Angles.h"
+#include "microsteer/sim/NearWall.h"
 #include "microsteer/sim/StokesEinstein.h"
 #include "microsteer/sim/World.h"
 
@@ -141,7 +142,9 @@ TEST(World, PassiveBeadMeanSquareDisplacementIs4DtT) {
         s.distractor_swimmer_fraction = 0.0;
         s.speed_um_s = 0.0;
         World world(s);
-        d_t = world.translationalDiffusion_um2_s();
+        // The passive beads carry no cap: they sediment less close to the wall than the robot.
+        d_t = translationalDiffusion_um2_s(s.bead_radius_um, s.temperature_C, s.viscosity_mPa_s) /
+              parallelTranslationDragFactor(wallGapOverRadius(s, s.bead_radius_um, false));
         std::vector<GroundTruth> history;
         for (int t = 0; t <= kDuration_s; ++t) {
             history.push_back(world.groundTruth());

@@ -90,6 +90,16 @@ void simulationFields(V& v, S& s) {
     v("viscosity_mPa_s", s.viscosity_mPa_s, SettingRange{0.2, 2000.0, "mPa s"});
     v("torque_gain_rad_per_s_mT", s.torque_gain_rad_per_s_mT,
       SettingRange{0.0, 1000.0, "rad/(s mT)"});
+    // The magnetic model and the cap (docs/simulation.md, "Magnetic models").
+    v("magnetic_model", s.magnetic_model);
+    v("cap_nickel_nm", s.cap_nickel_nm, SettingRange{0.1, 1000.0, "nm"});
+    v("cap_platinum_nm", s.cap_platinum_nm, SettingRange{0.0, 1000.0, "nm"});
+    v("nickel_saturation_kA_per_m", s.nickel_saturation_kA_per_m,
+      SettingRange{1.0, 2000.0, "kA/m"});
+    // The coverslip (docs/simulation.md, "Near the wall"); null gap: the sedimentation length.
+    v("near_wall", s.near_wall);
+    v("wall_gap_um", s.wall_gap_um, SettingRange{0.001, 1000.0, "um"});
+    v("bead_density_kg_m3", s.bead_density_kg_m3, SettingRange{1001.0, 24000.0, "kg/m3"});
     // At most kMaxSimulationStepsPerFrame steps per frame as well (with simulation.fps).
     v("internal_step_s", s.internal_step_s, SettingRange{1e-6, 0.01, "s"});
     v("brownian", s.brownian);

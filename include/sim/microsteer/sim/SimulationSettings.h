@@ -9,6 +9,7 @@
 #include "microsteer/core/Coils.h"
 #include "microsteer/core/ImageToLab.h"
 #include "microsteer/core/Vec2.h"
+#include "microsteer/sim/MagneticModel.h"
 
 namespace microsteer::sim {
 
@@ -77,6 +78,20 @@ struct SimulationSettings {
     // Magnetic torque gain: dphi/dt = k |B| sin(theta_B - phi - alpha). 6 rad/(s mT) turns a
     // 90 deg misalignment to within 6 deg in 0.5 s at 1 mT.
     double torque_gain_rad_per_s_mT{6.0};
+    // ---- magnetism (docs/simulation.md, "Magnetic models") -----------------------------
+    // Dipole: the fixed moment above. Induced: the paramagnetic Ni cap of the paper's beads
+    // (15 nm Ni under 40 nm Pt), torque ~ B^2 sin 2(theta_B - phi - alpha).
+    MagneticModelKind magnetic_model{MagneticModelKind::Dipole};
+    double cap_nickel_nm{15.0};                // at the cap's pole; t0 cos(theta) towards its rim
+    double cap_platinum_nm{40.0};              // non-magnetic; counts for the bead's weight
+    double nickel_saturation_kA_per_m{485.0};  // M_s of Ni at room temperature (Kittel)
+    // ---- the coverslip (docs/simulation.md, "Near the wall") ---------------------------
+    // On: drag and diffusion of every bead corrected for its gap above the wall.
+    bool near_wall{true};
+    // The gap between bead and wall. Unset: each bead's sedimentation length kT / (m_b g).
+    std::optional<double> wall_gap_um;
+    double bead_density_kg_m3{1050.0};  // polystyrene
+
     double internal_step_s{0.5e-3};  // Euler-Maruyama step, independent of the frame rate
     bool brownian{true};             // thermal noise on (tests of pure kinematics turn it off)
 

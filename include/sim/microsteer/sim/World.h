@@ -17,6 +17,7 @@
 #include "microsteer/core/Coils.h"
 #include "microsteer/core/GroundTruth.h"
 #include "microsteer/core/ImageToLab.h"
+#include "microsteer/sim/MagneticModel.h"
 #include "microsteer/sim/SimulationSettings.h"
 
 namespace microsteer::sim {
@@ -47,7 +48,9 @@ class World {
 
     const SimulationSettings& settings() const { return settings_; }
     ImageToLab imageToLab() const { return settings_.imageToLab(); }
-    // Stokes-Einstein values for the robot's radius at the configured temperature/viscosity.
+    // The robot's diffusion: Stokes-Einstein at the configured temperature and viscosity,
+    // divided by the wall's drag factors at its gap when settings.near_wall (NearWall.h;
+    // rotational: about the wall normal, the heading's).
     double translationalDiffusion_um2_s() const;
     double rotationalDiffusion_rad2_s() const;
 
@@ -64,6 +67,13 @@ class World {
         double sqrt_2Dt_dt{0.0};  // per-step Brownian amplitudes
         double sqrt_2Dr_dt{0.0};
         LabVec_um push_um{};  // repulsion displacement of the current step
+        // Drag near the wall over the bulk drag (1 without the wall): translation along it and
+        // rotation about its normal.
+        double translation_drag_factor{1.0};
+        double yaw_drag_factor{1.0};
+        // What the field's tilt makes of the propulsion this step (MagneticResponse).
+        double propulsion_turn_rad{0.0};
+        double speed_factor{1.0};
     };
     struct PendingCommand {
         double effective_time_s;
@@ -83,6 +93,7 @@ class World {
     const double lag_factor_;             // 1 - exp(-h / tau)
     const double offset_walk_amplitude_;  // sqrt(2 D_alpha h)
     const double offset_trend_per_step_rad_;
+    const MagneticModel magnetic_;
     // The chamber's inner corners (lab frame); used only with settings_.chamber_walls.
     LabVec_um chamber_min_um_{};
     LabVec_um chamber_max_um_{};
