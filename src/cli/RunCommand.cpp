@@ -413,7 +413,7 @@ int runCommand(const CommandArgs& args, std::ostream& out, std::ostream& err) {
         .option("select", "X,Y", "select the robot nearest to this pixel, however far")
         .option("target", "X,Y", "steer the selected robot to this point (um, image axes)")
         .option("path", "FILE.csv", "follow this path: one x_um,y_um per line (image axes)")
-        .option("controller", "MODE", "paper | adaptive")
+        .option("controller", "MODE", "paper | paper-as-coded | adaptive")
         .flag("arm", "arm the coils (without it the field stays off)")
         .flag("realtime",
               "pace a simulated microscope or a recording at its frame rate on separate threads")
@@ -461,12 +461,14 @@ int runCommand(const CommandArgs& args, std::ostream& out, std::ostream& err) {
     }
     if (p.given("controller")) {
         const std::string mode = p.get("controller");
-        if (mode == "paper")
-            settings.control = control::ControllerSettings::forMode(control::ControllerMode::Paper);
-        else if (mode == "adaptive")
+        const std::optional<control::ControllerMode> parsed = control::parseControllerMode(mode);
+        if (!parsed)
+            throw UsageError("run: --controller must be paper, paper-as-coded or adaptive, got '" +
+                             mode + "'");
+        if (*parsed == control::ControllerMode::Adaptive)
             settings.control.mode = control::ControllerMode::Adaptive;
         else
-            throw UsageError("run: --controller must be paper or adaptive, got '" + mode + "'");
+            settings.control = control::ControllerSettings::forMode(*parsed);
     }
     plan.arm = p.given("arm");
     plan.realtime = p.given("realtime");

@@ -6,6 +6,7 @@
 #include <iomanip>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -64,7 +65,7 @@ int trialsCommand(const CommandArgs& args, std::ostream& out, std::ostream& err)
                 "Task 'target': reach a point --distance-um away, then hold for 10 s.\n"
                 "Task 'path': follow a drawn-like S curve spanning 150 um. See docs/control.md.");
     p.option("task", "target|path", "which task", "target")
-        .option("controller", "paper|adaptive", "which controller", "adaptive")
+        .option("controller", "paper|paper-as-coded|adaptive", "which controller", "adaptive")
         .option("trials", "N", "number of trials", "10")
         .option("seed", "S", "seed of the first trial (trial i uses S+i)", "1")
         .option("speed-um-s", "V", "robot self-propulsion speed", "8")
@@ -95,12 +96,11 @@ int trialsCommand(const CommandArgs& args, std::ostream& out, std::ostream& err)
     else
         throw UsageError("trials: --task must be target or path, got '" + task + "'");
     const std::string mode = p.get("controller");
-    if (mode == "paper")
-        config.mode = control::ControllerMode::Paper;
-    else if (mode == "adaptive")
-        config.mode = control::ControllerMode::Adaptive;
-    else
-        throw UsageError("trials: --controller must be paper or adaptive, got '" + mode + "'");
+    const std::optional<control::ControllerMode> parsed = control::parseControllerMode(mode);
+    if (!parsed)
+        throw UsageError("trials: --controller must be paper, paper-as-coded or adaptive, got '" +
+                         mode + "'");
+    config.mode = *parsed;
     const long long trials = p.getInt("trials");
     if (trials <= 0 || trials > 100000)
         throw UsageError("trials: --trials must be in 1..100000");

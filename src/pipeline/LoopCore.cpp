@@ -20,7 +20,7 @@ template <class... Ts>
 Overloaded(Ts...) -> Overloaded<Ts...>;
 
 const char* modeName(control::ControllerMode mode) {
-    return mode == control::ControllerMode::Paper ? "paper" : "adaptive";
+    return control::toString(mode);
 }
 
 const char* phaseName(control::ControlPhase phase) {

@@ -15,8 +15,9 @@ template <class E>
 struct EnumNames;
 template <>
 struct EnumNames<control::ControllerMode> {
-    static constexpr std::array<std::pair<control::ControllerMode, std::string_view>, 2> kNames{
+    static constexpr std::array<std::pair<control::ControllerMode, std::string_view>, 3> kNames{
         {{control::ControllerMode::Paper, "paper"},
+         {control::ControllerMode::PaperAsCoded, "paper-as-coded"},
          {control::ControllerMode::Adaptive, "adaptive"}}};
 };
 template <>

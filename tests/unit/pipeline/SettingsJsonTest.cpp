@@ -56,6 +56,18 @@ TEST(SettingsJson, AbsentKeysKeepTheDefaults) {
     EXPECT_EQ(s->control.mode, control::ControllerMode::Adaptive);
 }
 
+TEST(SettingsJson, EveryControllerModeIsSelectable) {
+    for (control::ControllerMode mode :
+         {control::ControllerMode::Paper, control::ControllerMode::PaperAsCoded,
+          control::ControllerMode::Adaptive}) {
+        const std::string text =
+            std::string(R"({"control": {"mode": ")") + control::toString(mode) + "\"}}";
+        const Result<PipelineSettings> s = settingsFromJson(text);
+        ASSERT_TRUE(s.ok()) << text;
+        EXPECT_EQ(s->control.mode, mode);
+    }
+}
+
 TEST(SettingsJson, ErrorsNameTheOffendingKey) {
     auto error_of = [](const std::string& text) {
         const Result<PipelineSettings> s = settingsFromJson(text);
@@ -65,7 +77,7 @@ TEST(SettingsJson, ErrorsNameTheOffendingKey) {
     EXPECT_NE(
         error_of(R"({"control": {"field_magnitud_mT": 2.0}})").find("control.field_magnitud_mT"),
         std::string::npos);
-    EXPECT_NE(error_of(R"({"control": {"mode": "fast"}})").find("paper, adaptive"),
+    EXPECT_NE(error_of(R"({"control": {"mode": "fast"}})").find("paper, paper-as-coded, adaptive"),
               std::string::npos);
     EXPECT_NE(error_of(R"({"simulation": {"fps": "thirty"}})").find("simulation.fps"),
               std::string::npos);
