@@ -66,6 +66,11 @@ int trialsCommand(const CommandArgs& args, std::ostream& out, std::ostream& err)
                 "Task 'path': follow a drawn-like S curve spanning 150 um. See docs/control.md.");
     p.option("task", "target|path", "which task", "target")
         .option("controller", "paper|paper-as-coded|adaptive", "which controller", "adaptive")
+        .option("magnetic", "dipole|induced", "the robot's magnetic model (docs/simulation.md)",
+                "dipole")
+        .option("field-mT", "B",
+                "the controller's in-plane field magnitude (default: 1 for dipole, 2 for "
+                "induced)")
         .option("trials", "N", "number of trials", "10")
         .option("seed", "S", "seed of the first trial (trial i uses S+i)", "1")
         .option("speed-um-s", "V", "robot self-propulsion speed", "8")
@@ -80,6 +85,9 @@ int trialsCommand(const CommandArgs& args, std::ostream& out, std::ostream& err)
         .option("distance-um", "R", "target task: distance to the target", "150")
         .option("jobs", "J", "trials run in parallel", "1")
         .option("csv", "FILE", "write one row per trial")
+        .flag("no-axial-offset",
+              "under --magnetic induced, run the adaptive controller as for a dipole (the "
+              "offset modulo 360 deg), for comparison")
         .flag("json", "print the summary as one JSON object instead of the table")
         .flag("verbose",
               "one line per trial on stderr as it ends (the progress line on a "
@@ -101,6 +109,14 @@ int trialsCommand(const CommandArgs& args, std::ostream& out, std::ostream& err)
         throw UsageError("trials: --controller must be paper, paper-as-coded or adaptive, got '" +
                          mode + "'");
     config.mode = *parsed;
+    const std::string magnetic = p.get("magnetic");
+    if (magnetic == "dipole")
+        config.magnetic_model = sim::MagneticModelKind::Dipole;
+    else if (magnetic == "induced")
+        config.magnetic_model = sim::MagneticModelKind::Induced;
+    else
+        throw UsageError("trials: --magnetic must be dipole or induced, got '" + magnetic + "'");
+    config.axial_offset_when_induced = !p.given("no-axial-offset");
     const long long trials = p.getInt("trials");
     if (trials <= 0 || trials > 100000)
         throw UsageError("trials: --trials must be in 1..100000");
@@ -125,6 +141,8 @@ int trialsCommand(const CommandArgs& args, std::ostream& out, std::ostream& err)
     config.offset_drift_deg_per_min = p.getDouble("offset-drift-deg-min");
     config.offset_walk_deg_per_min = nonNegative("offset-walk-deg-min");
     config.noise_scale = nonNegative("noise-scale");
+    if (p.given("field-mT"))
+        config.field_mT = positive("field-mT");
     config.fps = positive("fps");
     config.latency_ms = nonNegative("latency-ms");
     const long long distractors = p.getInt("distractors");
@@ -188,6 +206,8 @@ int trialsCommand(const CommandArgs& args, std::ostream& out, std::ostream& err)
         nlohmann::json j;
         j["task"] = task;
         j["controller"] = mode;
+        j["magnetic"] = magnetic;
+        j["field_mT"] = pipeline::trialFieldMagnitude_mT(config);
         j["trials"] = s.trials;
         j["success_rate"] = s.success_rate;
         j["time_ratio_median"] = orNull(s.time_ratio_median);
@@ -200,7 +220,8 @@ int trialsCommand(const CommandArgs& args, std::ostream& out, std::ostream& err)
         out << j.dump() << "\n";
         return 0;
     }
-    out << "task " << task << ", controller " << mode << ", " << s.trials << " trials, seed "
+    out << "task " << task << ", controller " << mode << ", magnetic " << magnetic << " at "
+        << pipeline::trialFieldMagnitude_mT(config) << " mT, " << s.trials << " trials, seed "
         << config.seed << "\n";
     out << std::left << std::setw(34) << "success rate" << cell(s.success_rate * 100.0, 1) << " %\n"
         << std::setw(34) << "time / straight-line, median" << cell(s.time_ratio_median, 3) << "\n"

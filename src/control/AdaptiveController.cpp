@@ -15,6 +15,7 @@ OffsetEstimatorSettings offsetSettings(const ControllerSettings& s) {
     o.outlier_threshold_rad = s.outlier_threshold_rad;
     o.min_speed_um_s = s.min_speed_um_s;
     o.min_sample_snr = s.min_sample_snr;
+    o.axial = s.axial_offset;
     return o;
 }
 
@@ -86,7 +87,18 @@ Vec2 AdaptiveController::fieldDirectionToward(LabVec_um aim_um) const {
         const LabVec_um b = d.normalized();
         return {b.x, b.y};
     }
-    const LabVec_um b = d.normalized().rotated(offset_.estimate_rad());
+    LabVec_um heading = d.normalized();
+    if (s_.axial_offset && velocity_.valid && velocity_.velocity_um_s.squaredNorm() > 0.0) {
+        // The field's two ends pull the easy axis alike: ask for a turn the robot can only
+        // make the right way round (less than 90 deg from where it swims now).
+        const LabVec_um now = velocity_.velocity_um_s.normalized();
+        const double turn = std::atan2(now.cross(heading), now.dot(heading));
+        const double limit = s_.axial_max_turn_rad;
+        if (std::abs(turn) > limit) {
+            heading = now.rotated(turn > 0.0 ? limit : -limit);
+        }
+    }
+    const LabVec_um b = heading.rotated(offset_.estimate_rad());
     return {b.x, b.y};
 }
 

@@ -123,7 +123,7 @@ bool OffsetEstimator::addSample(double start_time_s, double end_time_s, LabVec_u
     }
     const double angle = wrapAngle_rad(field.angle_rad() - velocity_um_s.angle_rad());
     if (has_estimate_ && confidence_ > 0.5 &&
-        std::abs(wrapAngle_rad(angle - estimate_rad_)) > s_.outlier_threshold_rad) {
+        std::abs(angularDistance(angle, estimate_rad_)) > s_.outlier_threshold_rad) {
         if (++consecutive_outliers_ > s_.max_consecutive_outliers) {
             // Persistent disagreement: the offset changed (or the estimate was wrong).
             // Start again from the evidence of now.
@@ -140,7 +140,14 @@ bool OffsetEstimator::addSample(double start_time_s, double end_time_s, LabVec_u
     return true;
 }
 
+double OffsetEstimator::angularDistance(double a_rad, double b_rad) const {
+    // As axes, alpha and alpha + 180 deg are the same offset.
+    return s_.axial ? wrapAngle_rad(2.0 * (a_rad - b_rad)) / 2.0 : wrapAngle_rad(a_rad - b_rad);
+}
+
 void OffsetEstimator::recompute(double now_s) {
+    // Axial samples are averaged as doubled angles (the mean of axes), then halved.
+    const double fold = s_.axial ? 2.0 : 1.0;
     double c = 0.0;
     double s = 0.0;
     double w = 0.0;
@@ -150,8 +157,8 @@ void OffsetEstimator::recompute(double now_s) {
         if (now_s - x.time_s > s_.window_s) {
             break;
         }
-        c += x.weight * std::cos(x.angle_rad);
-        s += x.weight * std::sin(x.angle_rad);
+        c += x.weight * std::cos(fold * x.angle_rad);
+        s += x.weight * std::sin(fold * x.angle_rad);
         w += x.weight;
         ++n;
     }
@@ -162,7 +169,7 @@ void OffsetEstimator::recompute(double now_s) {
         return;
     }
     has_estimate_ = true;
-    estimate_rad_ = std::atan2(s, c);
+    estimate_rad_ = std::atan2(s, c) / fold;
     const double resultant = std::hypot(c, s) / w;
     confidence_ = resultant * (1.0 - std::exp(-static_cast<double>(n) / s_.confidence_samples));
 }

@@ -69,6 +69,11 @@ double distanceToPolyline_um(LabVec_um p, std::span<const LabVec_um> line) {
     return best;
 }
 
+double trialFieldMagnitude_mT(const TrialConfig& config) {
+    const bool induced = config.magnetic_model == sim::MagneticModelKind::Induced;
+    return config.field_mT.value_or(induced ? 2.0 : 1.0);
+}
+
 TrialResult runTrial(const TrialConfig& config, int index, std::vector<double>& latencies_ms) {
     if (config.speed_um_s <= 0.0)
         throw std::invalid_argument("speed must be positive");
@@ -95,6 +100,7 @@ TrialResult runTrial(const TrialConfig& config, int index, std::vector<double>& 
     world.offset_drift_deg_per_min = config.offset_walk_deg_per_min;
     world.actuation_latency_s = config.latency_ms / 1000.0;
     world.distractor_count = config.distractors;
+    world.magnetic_model = config.magnetic_model;
     world.realtime = false;
     world.start_heading_deg = radToDeg(angle(rng));
     const ImageToLab image_to_lab = world.imageToLab();
@@ -103,6 +109,10 @@ TrialResult runTrial(const TrialConfig& config, int index, std::vector<double>& 
 
     settings.control = control::ControllerSettings::forMode(config.mode);
     settings.control.planner_enabled = false;
+    const bool induced = config.magnetic_model == sim::MagneticModelKind::Induced;
+    settings.control.field_magnitude_mT = trialFieldMagnitude_mT(config);
+    // The experimenter knows the kind of bead: an induced moment is known only modulo 180 deg.
+    settings.control.axial_offset = induced && config.axial_offset_when_induced;
 
     // The task: a target at a fixed distance in a random direction that stays in view, or an
     // S curve through the centre.

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 namespace microsteer::pipeline {
 namespace {
 
@@ -28,6 +30,27 @@ TEST(TrialHarness, AdaptiveReachesTargetsWithinThreeTimesTheStraightLineTime) {
     ASSERT_TRUE(s.hold_radius_um_median);
     EXPECT_LE(*s.hold_radius_um_median, 8.0);
     EXPECT_GT(latencies.size(), 100u);
+}
+
+TEST(TrialHarness, AdaptiveReachesTargetsWithAnInducedMoment) {
+    // Two stable headings and a field reversal that does not reverse the robot: the
+    // controller learns the offset modulo 180 deg (control.axial_offset) at 2 mT.
+    TrialConfig config;
+    config.task = TrialTask::Target;
+    config.mode = control::ControllerMode::Adaptive;
+    config.magnetic_model = sim::MagneticModelKind::Induced;
+    config.seed = 100;
+    config.hold_s = 2.0;
+    EXPECT_EQ(trialFieldMagnitude_mT(config), 2.0);
+    std::vector<double> latencies;
+    for (int i = 0; i < 2; ++i) {
+        const TrialResult r = runTrial(config, i, latencies);
+        EXPECT_TRUE(r.success) << "trial " << i << ": " << r.failure;
+        // Modulo 180 deg, the estimate is the offset.
+        const double error_deg =
+            std::remainder(r.final_offset_estimate_deg - r.true_offset_deg, 180.0);
+        EXPECT_LT(std::abs(error_deg), 15.0) << "trial " << i;
+    }
 }
 
 TEST(TrialHarness, AdaptiveFollowsAnSCurveCloserThanThePaperMode) {

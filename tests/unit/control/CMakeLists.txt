@@ -4,6 +4,7 @@ microsteer_add_gtest(microsteer_control_tests
     PaperAsCodedControllerTest.cpp
     VelocityEstimatorTest.cpp
     OffsetEstimatorTest.cpp
+    AxialOffsetTest.cpp
     PathToolsTest.cpp
     PathPlannerTest.cpp
     SteeringControllerTest.cpp

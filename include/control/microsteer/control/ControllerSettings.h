@@ -77,6 +77,13 @@ struct ControllerSettings {
     // Samples slower than this, or with a heading SNR below min_sample_snr, are ignored.
     double min_speed_um_s{2.0};
     double min_sample_snr{3.0};
+    // An induced moment (a paramagnetic cap, sim magnetic_model "induced"): reversing the
+    // field does not reverse the robot, so the offset is learnt modulo 180 deg, and the
+    // robot, which turns to whichever end of its easy axis is nearer the field, is asked for
+    // at most axial_max_turn_rad away from its measured heading per frame (a bigger turn
+    // could flip it the wrong way). docs/control.md, "Induced moments".
+    bool axial_offset{false};
+    double axial_max_turn_rad{degToRad(45.0)};
 
     // --- goals ---
     // Target reached / node reached when closer than this.

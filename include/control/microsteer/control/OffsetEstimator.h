@@ -31,6 +31,10 @@ struct OffsetEstimatorSettings {
     // or the estimate was wrong.
     int max_consecutive_outliers{30};
     std::size_t capacity{512};
+    // Axial: the offset is known only modulo 180 deg (an induced moment: a field and its
+    // reverse give the same heading). Samples are averaged as axes (doubled angles) and the
+    // estimate lies in (-90, 90] deg.
+    bool axial{false};
 };
 
 class OffsetEstimator {
@@ -73,6 +77,8 @@ class OffsetEstimator {
         double weight{0.0};
     };
     void recompute(double now_s);
+    // a - b as offsets: wrapped to (-180, 180] deg, or to (-90, 90] deg when axial.
+    double angularDistance(double a_rad, double b_rad) const;
     bool meanFieldDirection(double from_s, double to_s, Vec2& out) const;
 
     OffsetEstimatorSettings s_;

@@ -179,6 +179,9 @@ void controlFields(V& v, S& s) {
     v("hold_release_um", s.hold_release_um, SettingRange{0.0, 10000.0, "um"});
     v("expected_latency_s", s.expected_latency_s, SettingRange{0.0, 1.0, "s"});
     v("max_track_gap_s", s.max_track_gap_s, SettingRange{0.01, 60.0, "s"});
+    // An induced moment: the offset modulo 180 deg (docs/control.md, "Induced moments").
+    v("axial_offset", s.axial_offset);
+    v("axial_max_turn_rad", s.axial_max_turn_rad, SettingRange{0.05, 1.5, "rad"});
 }
 
 template <class V, class S>

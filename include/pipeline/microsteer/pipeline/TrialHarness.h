@@ -11,6 +11,7 @@
 
 #include "microsteer/control/ControllerSettings.h"
 #include "microsteer/core/Vec2.h"
+#include "microsteer/sim/MagneticModel.h"
 
 namespace microsteer::pipeline {
 
@@ -28,6 +29,15 @@ struct TrialConfig {
     double noise_scale{1.0};
     double fps{30.0};
     double latency_ms{0.0};  // actuation latency added by the simulated coils
+    // How the field turns the robot (docs/simulation.md, "Magnetic models").
+    sim::MagneticModelKind magnetic_model{sim::MagneticModelKind::Dipole};
+    // Under the induced model the controller learns the offset modulo 180 deg
+    // (control.axial_offset); false runs it as for a dipole, for comparison.
+    bool axial_offset_when_induced{true};
+    // The controller's in-plane field magnitude. Unset: 1 mT for the dipole, 2 mT for the
+    // induced moment, whose torque goes as B^2: at 1 mT it turns at most 0.6 rad/s, a
+    // turning circle of 13 um, too wide to come within arrival_um of a target.
+    std::optional<double> field_mT;
     int distractors{6};
     int width_px{1280};
     int height_px{1024};
@@ -71,6 +81,9 @@ struct TrialSummary {
     double latency_ms_median{0.0};
     double latency_ms_p99{0.0};
 };
+
+// The field magnitude a trial of this configuration uses (TrialConfig::field_mT).
+double trialFieldMagnitude_mT(const TrialConfig& config);
 
 // Runs trial `index` (seed = config.seed + index). `latencies_ms` receives every frame's loop
 // latency. Throws std::invalid_argument for an impossible configuration.
