@@ -56,6 +56,24 @@ void writeCsv(const std::string& path, const std::vector<TrialResult>& results) 
         throw std::runtime_error("--csv '" + path + "': write failed (disk full?)");
 }
 
+// --magnetic, --no-axial-offset and --field-mT (docs/control.md, "Induced moments").
+void readMagneticOptions(const ArgParser& p, TrialConfig& config) {
+    const std::string magnetic = p.get("magnetic");
+    if (magnetic == "dipole")
+        config.magnetic_model = sim::MagneticModelKind::Dipole;
+    else if (magnetic == "induced")
+        config.magnetic_model = sim::MagneticModelKind::Induced;
+    else
+        throw UsageError("trials: --magnetic must be dipole or induced, got '" + magnetic + "'");
+    config.axial_offset_when_induced = !p.given("no-axial-offset");
+    if (p.given("field-mT")) {
+        const double b = p.getDouble("field-mT");
+        if (!(b > 0.0))
+            throw UsageError("trials: --field-mT must be positive");
+        config.field_mT = b;
+    }
+}
+
 }  // namespace
 
 int trialsCommand(const CommandArgs& args, std::ostream& out, std::ostream& err) {
@@ -109,14 +127,8 @@ int trialsCommand(const CommandArgs& args, std::ostream& out, std::ostream& err)
         throw UsageError("trials: --controller must be paper, paper-as-coded or adaptive, got '" +
                          mode + "'");
     config.mode = *parsed;
+    readMagneticOptions(p, config);
     const std::string magnetic = p.get("magnetic");
-    if (magnetic == "dipole")
-        config.magnetic_model = sim::MagneticModelKind::Dipole;
-    else if (magnetic == "induced")
-        config.magnetic_model = sim::MagneticModelKind::Induced;
-    else
-        throw UsageError("trials: --magnetic must be dipole or induced, got '" + magnetic + "'");
-    config.axial_offset_when_induced = !p.given("no-axial-offset");
     const long long trials = p.getInt("trials");
     if (trials <= 0 || trials > 100000)
         throw UsageError("trials: --trials must be in 1..100000");
@@ -141,8 +153,6 @@ int trialsCommand(const CommandArgs& args, std::ostream& out, std::ostream& err)
     config.offset_drift_deg_per_min = p.getDouble("offset-drift-deg-min");
     config.offset_walk_deg_per_min = nonNegative("offset-walk-deg-min");
     config.noise_scale = nonNegative("noise-scale");
-    if (p.given("field-mT"))
-        config.field_mT = positive("field-mT");
     config.fps = positive("fps");
     config.latency_ms = nonNegative("latency-ms");
     const long long distractors = p.getInt("distractors");
