@@ -6,6 +6,7 @@
 #include <iomanip>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -63,6 +64,24 @@ double expectedRotation_deg(const TrialConfig& config, const TrialResult& r) {
     return std::remainder(config.camera_rotation_deg + offset_deg, 360.0);
 }
 
+// --magnetic, --no-axial-offset and --field-mT (docs/control.md, "Induced moments").
+void readMagneticOptions(const ArgParser& p, TrialConfig& config) {
+    const std::string magnetic = p.get("magnetic");
+    if (magnetic == "dipole")
+        config.magnetic_model = sim::MagneticModelKind::Dipole;
+    else if (magnetic == "induced")
+        config.magnetic_model = sim::MagneticModelKind::Induced;
+    else
+        throw UsageError("trials: --magnetic must be dipole or induced, got '" + magnetic + "'");
+    config.axial_offset_when_induced = !p.given("no-axial-offset");
+    if (p.given("field-mT")) {
+        const double b = p.getDouble("field-mT");
+        if (!(b > 0.0))
+            throw UsageError("trials: --field-mT must be positive");
+        config.field_mT = b;
+    }
+}
+
 }  // namespace
 
 int trialsCommand(const CommandArgs& args, std::ostream& out, std::ostream& err) {
@@ -72,13 +91,18 @@ int trialsCommand(const CommandArgs& args, std::ostream& out, std::ostream& err)
                 "Task 'target': reach a point --distance-um away, then hold for 10 s.\n"
                 "Task 'path': follow a drawn-like S curve spanning 150 um. See docs/control.md.");
     p.option("task", "target|path", "which task", "target")
-        .option("controller", "paper|adaptive", "which controller", "adaptive")
+        .option("controller", "paper|paper-as-coded|adaptive", "which controller", "adaptive")
         .option("mode", "closed-loop|rolling",
                 "closed-loop: orient a swimmer's moment; rolling: roll a fuel-free bead with a "
                 "rotating field whose heading the controller chooses (--speed-um-s unused)",
                 "closed-loop")
         .option("rolling-frequency-hz", "F", "rolling: the field's frequency", "1.5")
         .option("rolling-amplitude-mt", "B", "rolling: the field's amplitude", "2")
+        .option("magnetic", "dipole|induced", "the robot's magnetic model (docs/simulation.md)",
+                "dipole")
+        .option("field-mT", "B",
+                "the controller's in-plane field magnitude (default: 1 for dipole, 2 for "
+                "induced)")
         .option("trials", "N", "number of trials", "10")
         .option("seed", "S", "seed of the first trial (trial i uses S+i)", "1")
         .option("speed-um-s", "V", "robot self-propulsion speed", "8")
@@ -98,6 +122,9 @@ int trialsCommand(const CommandArgs& args, std::ostream& out, std::ostream& err)
               "run calibrate-frame first in each trial and steer with the frame it finds")
         .option("jobs", "J", "trials run in parallel", "1")
         .option("csv", "FILE", "write one row per trial")
+        .flag("no-axial-offset",
+              "under --magnetic induced, run the adaptive controller as for a dipole (the "
+              "offset modulo 360 deg), for comparison")
         .flag("json", "print the summary as one JSON object instead of the table")
         .flag("verbose",
               "one line per trial on stderr as it ends, after its device events (connect, arm, "
@@ -114,12 +141,13 @@ int trialsCommand(const CommandArgs& args, std::ostream& out, std::ostream& err)
     else
         throw UsageError("trials: --task must be target or path, got '" + task + "'");
     const std::string mode = p.get("controller");
-    if (mode == "paper")
-        config.mode = control::ControllerMode::Paper;
-    else if (mode == "adaptive")
-        config.mode = control::ControllerMode::Adaptive;
-    else
-        throw UsageError("trials: --controller must be paper or adaptive, got '" + mode + "'");
+    const std::optional<control::ControllerMode> parsed = control::parseControllerMode(mode);
+    if (!parsed)
+        throw UsageError("trials: --controller must be paper, paper-as-coded or adaptive, got '" +
+                         mode + "'");
+    config.mode = *parsed;
+    readMagneticOptions(p, config);
+    const std::string magnetic = p.get("magnetic");
     const std::string field_mode = p.get("mode");
     if (field_mode != "closed-loop" && field_mode != "rolling")
         throw UsageError("trials: --mode must be closed-loop or rolling, got '" + field_mode + "'");
@@ -229,6 +257,8 @@ int trialsCommand(const CommandArgs& args, std::ostream& out, std::ostream& err)
         nlohmann::json j;
         j["task"] = task;
         j["controller"] = mode;
+        j["magnetic"] = magnetic;
+        j["field_mT"] = pipeline::trialFieldMagnitude_mT(config);
         j["trials"] = s.trials;
         j["success_rate"] = s.success_rate;
         j["time_ratio_median"] = orNull(s.time_ratio_median);
@@ -242,7 +272,8 @@ int trialsCommand(const CommandArgs& args, std::ostream& out, std::ostream& err)
         out << j.dump() << "\n";
         return 0;
     }
-    out << "task " << task << ", controller " << mode << ", " << s.trials << " trials, seed "
+    out << "task " << task << ", controller " << mode << ", magnetic " << magnetic << " at "
+        << pipeline::trialFieldMagnitude_mT(config) << " mT, " << s.trials << " trials, seed "
         << config.seed << "\n";
     out << std::left << std::setw(34) << "success rate" << cell(s.success_rate * 100.0, 1) << " %\n"
         << std::setw(34) << "time / straight-line, median" << cell(s.time_ratio_median, 3) << "\n"

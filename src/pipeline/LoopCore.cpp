@@ -22,7 +22,7 @@ template <class... Ts>
 Overloaded(Ts...) -> Overloaded<Ts...>;
 
 const char* modeName(control::ControllerMode mode) {
-    return mode == control::ControllerMode::Paper ? "paper" : "adaptive";
+    return control::toString(mode);
 }
 
 const char* phaseName(control::ControlPhase phase) {

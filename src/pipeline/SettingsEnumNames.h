@@ -15,8 +15,9 @@ template <class E>
 struct EnumNames;
 template <>
 struct EnumNames<control::ControllerMode> {
-    static constexpr std::array<std::pair<control::ControllerMode, std::string_view>, 2> kNames{
+    static constexpr std::array<std::pair<control::ControllerMode, std::string_view>, 3> kNames{
         {{control::ControllerMode::Paper, "paper"},
+         {control::ControllerMode::PaperAsCoded, "paper-as-coded"},
          {control::ControllerMode::Adaptive, "adaptive"}}};
 };
 template <>
@@ -72,6 +73,12 @@ struct EnumNames<FieldMode> {
          {FieldMode::Rolling, "rolling"},
          {FieldMode::ClosedLoopRolling, "closed-loop-rolling"},
          {FieldMode::Scripted, "scripted"}}};
+};
+
+template <>
+struct EnumNames<sim::MagneticModelKind> {
+    static constexpr std::array<std::pair<sim::MagneticModelKind, std::string_view>, 2> kNames{
+        {{sim::MagneticModelKind::Dipole, "dipole"}, {sim::MagneticModelKind::Induced, "induced"}}};
 };
 
 template <class E>

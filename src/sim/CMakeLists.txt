@@ -4,6 +4,8 @@ add_library(microsteer_sim STATIC
   CameraMount.cpp
   World.cpp
   MagneticRoller.cpp
+  MagneticModel.cpp
+  NearWall.cpp
   BrightFieldRenderer.cpp
   SimulatedMicroscope.cpp
   SimulatedCoils.cpp
