@@ -126,6 +126,12 @@ class FieldModePanelTest : public QObject {
         chooseMode(pipeline::FieldMode::Manual);
         arm->click();
         QVERIFY(loop_->armed);  // no robot selected, no goal: manual needs neither
+        // Space is STOP in every mode, even while the compass has the keyboard.
+        auto* compass = window_->controlPanel()->findChild<CompassWidget*>("fieldCompass");
+        compass->setFocus();
+        QTest::keyClick(compass, Qt::Key_Space);
+        QCOMPARE(loop_->emergency_stop_count, 1);
+        QVERIFY(!loop_->armed);
     }
 
   private:
