@@ -2,6 +2,7 @@
 
 #include "microsteer/pipeline/SettingsJson.h"
 #include "microsteer/pipeline/SettingsRanges.h"
+#include "microsteer/sim/WorldPreset.h"
 
 namespace microsteer::cli {
 
@@ -23,7 +24,9 @@ void addDeviceOptions(ArgParser& parser) {
         .option("fps", "F",
                 "frame rate: the simulated camera's, or an image sequence's timestamps "
                 "(simulation.fps and source.fps)")
-        .option("seed", "N", "seed of the simulated world (same seed, same run)");
+        .option("seed", "N", "seed of the simulated world (same seed, same run)")
+        .option("world", "default|realistic",
+                "the simulated picture's preset, over --config (docs/simulation.md)");
 }
 
 namespace {
@@ -72,6 +75,12 @@ pipeline::PipelineSettings settingsFromOptions(const ArgParser& p) {
             throw UsageError("--seed must be a non-negative whole number, got " +
                              std::to_string(seed));
         s.simulation.seed = static_cast<std::uint64_t>(seed);
+    }
+    if (const auto world = p.find("world")) {
+        const std::optional<sim::WorldPreset> preset = sim::parseWorldPreset(*world);
+        if (!preset)
+            throw UsageError("--world must be default or realistic, got '" + *world + "'");
+        sim::applyWorldPreset(*preset, s.simulation);
     }
     // The same ranges as a settings file (docs/settings.md): a flag is a setting too.
     if (Result<void> valid = pipeline::validateSettings(s); !valid)

@@ -76,6 +76,7 @@ int trialsCommand(const CommandArgs& args, std::ostream& out, std::ostream& err)
         .option("fps", "F", "camera frame rate", "30")
         .option("latency-ms", "L", "extra actuation latency of the coils", "0")
         .option("distractors", "M", "other particles in view", "6")
+        .option("world", "default|realistic", "the picture (docs/simulation.md)", "default")
         .option("distance-um", "R", "target task: distance to the target", "150")
         .option("jobs", "J", "trials run in parallel", "1")
         .option("csv", "FILE", "write one row per trial")
@@ -132,6 +133,11 @@ int trialsCommand(const CommandArgs& args, std::ostream& out, std::ostream& err)
         throw UsageError("trials: --distractors must be in 0..200");
     config.distractors = static_cast<int>(distractors);
     config.distance_um = positive("distance-um");
+    const std::optional<sim::WorldPreset> world = sim::parseWorldPreset(p.get("world"));
+    if (!world)
+        throw UsageError("trials: --world must be default or realistic, got '" + p.get("world") +
+                         "'");
+    config.world = *world;
     const long long jobs = p.getInt("jobs");
     if (jobs < 1 || jobs > 64)
         throw UsageError("trials: --jobs must be in 1..64");
@@ -188,6 +194,7 @@ int trialsCommand(const CommandArgs& args, std::ostream& out, std::ostream& err)
         nlohmann::json j;
         j["task"] = task;
         j["controller"] = mode;
+        j["world"] = std::string(sim::worldPresetName(config.world));
         j["trials"] = s.trials;
         j["success_rate"] = s.success_rate;
         j["time_ratio_median"] = orNull(s.time_ratio_median);

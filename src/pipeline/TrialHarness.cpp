@@ -84,6 +84,7 @@ TrialResult runTrial(const TrialConfig& config, int index, std::vector<double>& 
 
     PipelineSettings settings;
     sim::SimulationSettings& world = settings.simulation;
+    sim::applyWorldPreset(config.world, world);
     world.seed = result.seed;
     world.width_px = config.width_px;
     world.height_px = config.height_px;

@@ -2,10 +2,14 @@
 add_library(microsteer_sim STATIC
   SimulationSettings.cpp
   World.cpp
+  BeadProfile.cpp
+  StaticScene.cpp
+  CameraResponse.cpp
   BrightFieldRenderer.cpp
   SimulatedMicroscope.cpp
   SimulatedCoils.cpp
   SimulatedRig.cpp
+  WorldPreset.cpp
 )
 target_link_libraries(microsteer_sim PUBLIC microsteer_core microsteer_camera_interface
   microsteer_coils_interface opencv_core opencv_imgproc)

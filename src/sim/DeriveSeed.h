@@ -6,7 +6,7 @@
 
 namespace microsteer::sim {
 
-enum class SeedStream : std::uint64_t { World = 1, Noise, Camera, Coils };
+enum class SeedStream : std::uint64_t { World = 1, Noise, Camera, Coils, StaticScene };
 
 inline std::uint64_t deriveSeed(std::uint64_t seed, SeedStream stream) {
     std::uint64_t z = seed + 0x9E3779B97F4A7C15ull * (static_cast<std::uint64_t>(stream) + 1);

@@ -97,7 +97,8 @@ Result<camera::FramePtr> SimulatedMicroscope::grab(std::chrono::milliseconds tim
         frame->ground_truth.emplace();
         world_->groundTruth(*frame->ground_truth);
         frame->source_time_s = frame->ground_truth->time_s;
-        cv::Mat mono = acquireBuffer(mono_pool_, CV_8UC1);
+        cv::Mat mono =
+            acquireBuffer(mono_pool_, settings_.camera_bit_depth > 8 ? CV_16UC1 : CV_8UC1);
         renderer_.render(*frame->ground_truth, mono);
         if (settings_.color == SimulatedColor::Bgr8) {
             cv::Mat colour = acquireBuffer(colour_pool_, CV_8UC3);

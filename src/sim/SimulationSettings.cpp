@@ -43,6 +43,26 @@ void SimulationSettings::validate() const {
     require(std::abs(illumination_gradient) < 1.0, "illumination_gradient must be in (-1, 1)");
     require(std::isfinite(defocus_um), "defocus_um must be finite");
     require(cap_contrast >= 0.0 && cap_contrast < 1.0, "cap_contrast must be in [0, 1)");
+    require(std::isfinite(illumination_mottle) && illumination_mottle >= 0.0 &&
+                illumination_mottle < 0.5,
+            "illumination_mottle must be in [0, 0.5)");
+    require(std::isfinite(illumination_mottle_scale_um) && illumination_mottle_scale_um > 0.0,
+            "illumination_mottle_scale_um must be positive");
+    require(speck_count >= 0 && speck_count <= 100000, "speck_count: 0..100000");
+    require(stuck_bead_count >= 0 && stuck_bead_count <= 1000, "stuck_bead_count: 0..1000");
+    require(out_of_focus_count >= 0 && out_of_focus_count <= 1000, "out_of_focus_count: 0..1000");
+    require(std::isfinite(out_of_focus_max_um) && out_of_focus_max_um >= 3.0 &&
+                out_of_focus_max_um <= 100.0,
+            "out_of_focus_max_um must be in [3, 100]");
+    require(
+        std::isfinite(camera_full_well_e) && camera_full_well_e >= 0.0 && camera_full_well_e <= 1e7,
+        "camera_full_well_e must be in [0, 1e7] (0: grey-level noise model)");
+    require(std::isfinite(camera_read_noise_e) && camera_read_noise_e >= 0.0 &&
+                camera_read_noise_e <= 1000.0,
+            "camera_read_noise_e must be in [0, 1000]");
+    require(camera_bit_depth == 8 || camera_bit_depth == 12, "camera_bit_depth must be 8 or 12");
+    require(camera_bit_depth == 8 || color == SimulatedColor::Mono8,
+            "camera_bit_depth 12 needs color Mono8 (12-bit frames are grey CV_16U)");
     require(isProbability(drop_frame_probability) && drop_frame_probability < 1.0,
             "drop_frame_probability must be in [0, 1)");
     require(isProbability(late_frame_probability), "late_frame_probability must be in [0, 1]");

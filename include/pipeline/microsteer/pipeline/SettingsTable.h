@@ -65,6 +65,19 @@ void simulationFields(V& v, S& s) {
     v("defocus_um", s.defocus_um, SettingRange{-50.0, 50.0, "um"});
     v("cap_contrast", s.cap_contrast, SettingRange{0.0, 0.99, ""});
     v("realtime", s.realtime);
+    // The realism of the picture (issue 15; off unless the `realistic` world preset is used).
+    v("illumination_mottle", s.illumination_mottle, SettingRange{0.0, 0.49, ""});
+    v("illumination_mottle_scale_um", s.illumination_mottle_scale_um,
+      SettingRange{0.1, 100000.0, "um"});
+    v("speck_count", s.speck_count, SettingRange{0.0, 100000.0, ""});
+    v("stuck_bead_count", s.stuck_bead_count, SettingRange{0.0, 1000.0, ""});
+    v("out_of_focus_count", s.out_of_focus_count, SettingRange{0.0, 1000.0, ""});
+    v("out_of_focus_max_um", s.out_of_focus_max_um, SettingRange{3.0, 100.0, "um"});
+    // 0: the grey-level noise model (read_noise_DN, shot_noise_DN_at_background).
+    v("camera_full_well_e", s.camera_full_well_e, SettingRange{0.0, 1e7, "e-"});
+    v("camera_read_noise_e", s.camera_read_noise_e, SettingRange{0.0, 1000.0, "e-"});
+    // 8 (CV_8U) or 12 (0..4095 in CV_16U).
+    v("camera_bit_depth", s.camera_bit_depth, SettingRange{8.0, 12.0, "bit"});
     v("drop_frame_probability", s.drop_frame_probability, SettingRange{0.0, 0.99, ""});
     v("late_frame_probability", s.late_frame_probability, SettingRange{0.0, 1.0, ""});
     v("late_by_ms", s.late_by, SettingRange{0.0, 10000.0, "ms"});

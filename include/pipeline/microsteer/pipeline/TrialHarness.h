@@ -11,6 +11,7 @@
 
 #include "microsteer/control/ControllerSettings.h"
 #include "microsteer/core/Vec2.h"
+#include "microsteer/sim/WorldPreset.h"
 
 namespace microsteer::pipeline {
 
@@ -22,6 +23,7 @@ struct TrialConfig {
     int trials{10};
     std::uint64_t seed{1};
     // The world.
+    sim::WorldPreset world{sim::WorldPreset::Default};  // the picture: clean or realistic
     double speed_um_s{8.0};
     double offset_drift_deg_per_min{0.0};  // a steady drift of the hidden offset, this fast
     double offset_walk_deg_per_min{0.0};   // plus a random walk of this rms rate (simulation.md)

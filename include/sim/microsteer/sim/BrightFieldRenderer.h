@@ -18,6 +18,8 @@
 
 #include "microsteer/core/GroundTruth.h"
 #include "microsteer/core/ImageToLab.h"
+#include "microsteer/sim/BeadProfile.h"
+#include "microsteer/sim/CameraResponse.h"
 #include "microsteer/sim/SimulationSettings.h"
 
 namespace microsteer::sim {
@@ -26,7 +28,8 @@ class BrightFieldRenderer {
   public:
     explicit BrightFieldRenderer(const SimulationSettings& settings);
 
-    // Renders into `out`, which is (re)allocated only if it is not CV_8UC1 of the image size.
+    // Renders into `out`, which is (re)allocated only if it is not of the image size and type
+    // (CV_8UC1, or CV_16UC1 holding 0..4095 with camera_bit_depth 12).
     void render(const GroundTruth& truth, cv::Mat& out);
 
     // The illumination (grey levels, before noise) at a pixel: what a bead-free image shows.
@@ -36,6 +39,8 @@ class BrightFieldRenderer {
     void drawBead(const ParticleTruth& particle);
     void drawDebris(const ParticleTruth& particle);
     void finish(cv::Mat& out);
+    template <class Pixel>
+    void finishRows(cv::Mat& out);
 
     int width_px_;
     int height_px_;
@@ -43,10 +48,10 @@ class BrightFieldRenderer {
     double noise_scale_;
     double cap_contrast_;
     // Optics, in pixels, after defocus.
+    CameraResponse response_;
+    BeadLook bead_look_;  // the moving beads' optics (radius and cap set per particle)
     double edge_sigma_px_;
-    double contrast_;              // 1 in focus, smaller out of focus
-    float noise_variance_per_DN_;  // shot: variance grows with the signal
-    float noise_variance_floor_;   // read
+    double contrast_;  // 1 in focus, smaller out of focus
     std::vector<float> illumination_;
     std::vector<float> work_;
     std::vector<std::int8_t> noise_table_;  // N(0,1) * 16, sampled at a random offset per row

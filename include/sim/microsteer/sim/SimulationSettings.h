@@ -36,6 +36,23 @@ struct SimulationSettings {
     double illumination_gradient{0.06};       // relative left-to-right brightness ramp
     double defocus_um{0.0};     // |z| distance from focus: wider edges, weaker contrast
     double cap_contrast{0.18};  // extra darkening of the Janus cap half; 0 = symmetric
+    // ---- realism of the picture (docs/simulation.md "Realistic frames"; all off by default,
+    // the `realistic` world preset turns them on) ------------------------------------------
+    // Smooth illumination non-uniformity beyond the vignetting (dust and defects on the
+    // condenser, uneven lamp): relative rms of a random field of this correlation length.
+    double illumination_mottle{0.0};
+    double illumination_mottle_scale_um{40.0};
+    int speck_count{0};                // tiny static specks in the image (dirt on the glass)
+    int stuck_bead_count{0};           // beads stuck to the coverslip: in focus, never move
+    int out_of_focus_count{0};         // beads above the focal plane: blurred, larger, fainter
+    double out_of_focus_max_um{15.0};  // their depths are uniform in [3 um, this]
+    // Camera as a photon counter: 0 keeps the grey-level noise model above. Otherwise the
+    // signal is full_well_e * DN / 255 electrons with Poisson shot noise, read noise in
+    // electrons, and the gain full_well_e / (2^bits - 1) e-/ADU (noise_scale still scales).
+    double camera_full_well_e{0.0};
+    double camera_read_noise_e{0.0};
+    // 8: CV_8U frames. 12: values 0..4095 in CV_16U frames, as many scientific cameras send.
+    int camera_bit_depth{8};
     // Realtime: grab() paces frames at fps on the steady clock (the GUI). Otherwise frames
     // come as fast as the CPU allows (tests, trials, benchmarks).
     bool realtime{false};
