@@ -12,6 +12,7 @@ add_executable(microsteer-cli
   RunCommand.cpp
   SessionOptions.cpp
   SettingsTableCommand.cpp
+  RealismCommand.cpp
   TrialsCommand.cpp
   CalibrateCoilsCommand.cpp
 )

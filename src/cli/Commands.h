@@ -20,5 +20,6 @@ int calibrateCoilsCommand(const CommandArgs& args, std::ostream& out, std::ostre
 int listDevicesCommand(const CommandArgs& args, std::ostream& out, std::ostream& err);
 int analyzeCommand(const CommandArgs& args, std::ostream& out, std::ostream& err);
 int settingsTableCommand(const CommandArgs& args, std::ostream& out, std::ostream& err);
+int realismCommand(const CommandArgs& args, std::ostream& out, std::ostream& err);
 
 }  // namespace microsteer::cli

@@ -19,7 +19,7 @@ struct Command {
 };
 
 // Add a line here for every command of Commands.h.
-constexpr std::array<Command, 7> kCommands{{
+constexpr std::array<Command, 8> kCommands{{
     {"detect", "find and link particles in a video or image sequence (CSV out)",
      microsteer::cli::detectCommand},
     {"run", "run the closed loop headless on a source and coils; print statistics",
@@ -34,6 +34,8 @@ constexpr std::array<Command, 7> kCommands{{
      microsteer::cli::analyzeCommand},
     {"settings-table", "every setting's range and default, as the table in docs/settings.md",
      microsteer::cli::settingsTableCommand},
+    {"realism", "background spectrum and bead profile: real bright-field vs simulated frames",
+     microsteer::cli::realismCommand},
 }};
 
 void printUsage(std::ostream& out) {

@@ -10,6 +10,7 @@ add_library(microsteer_sim STATIC
   SimulatedCoils.cpp
   SimulatedRig.cpp
   WorldPreset.cpp
+  RealismMetrics.cpp
 )
 target_link_libraries(microsteer_sim PUBLIC microsteer_core microsteer_camera_interface
   microsteer_coils_interface opencv_core opencv_imgproc)

@@ -33,16 +33,16 @@ void applyWorldPreset(WorldPreset preset, SimulationSettings& s) {
     }
     // Why each value: docs/simulation.md "Realistic frames" (measured against the real
     // bright-field frames there).
-    s.vignetting = 0.20;
-    s.illumination_gradient = 0.08;
-    s.illumination_mottle = 0.02;
-    s.illumination_mottle_scale_um = 40.0;
-    s.speck_count = 150;
+    s.vignetting = 0.15;
+    s.illumination_gradient = 0.06;
+    s.illumination_mottle = 0.009;
+    s.illumination_mottle_scale_um = 16.0;
+    s.speck_count = 40;
     s.stuck_bead_count = 3;
-    s.out_of_focus_count = 8;
+    s.out_of_focus_count = 4;
     s.out_of_focus_max_um = 15.0;
     s.debris_count = 6;
-    s.camera_full_well_e = 10000.0;
+    s.camera_full_well_e = 7500.0;
     s.camera_read_noise_e = 5.0;
     s.camera_bit_depth = 12;
 }
