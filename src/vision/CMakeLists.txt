@@ -5,6 +5,7 @@ add_library(microsteer_vision STATIC
   SettingsEstimator.cpp
   detector/BackgroundEstimator.cpp
   detector/BandPass.cpp
+  detector/CapEstimator.cpp
   detector/ChannelSelector.cpp
   detector/ConnectedRegion.cpp
   detector/DetectorGeometry.cpp

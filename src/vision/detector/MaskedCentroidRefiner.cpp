@@ -142,6 +142,7 @@ bool MaskedCentroidRefiner::measure(const CandidateMap& map, double threshold, c
     d.size_px = std::sqrt(std::max(0.0, s.r2 / s.m - (ox * ox + oy * oy)));
     d.eccentricity = ecc;
     d.cap_direction.reset();
+    d.cap_confidence = 0.0;
     return true;
 }
 

@@ -1,5 +1,7 @@
 #include "microsteer/vision/detector/RadialSymmetryRefiner.h"
 
+#include "microsteer/vision/detector/CapEstimator.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -18,7 +20,8 @@ RadialSymmetryRefiner::RadialSymmetryRefiner(const DetectorSettings& settings,
     , outer_fraction_(settings.radial_outer_fraction)
     , min_mass_(settings.min_mass)
     , max_eccentricity_(settings.max_eccentricity)
-    , min_cap_offset_fraction_(settings.min_cap_offset_fraction) {}
+    , min_cap_offset_fraction_(settings.min_cap_offset_fraction)
+    , cap_offset_floor_(settings.cap_offset_floor) {}
 
 bool RadialSymmetryRefiner::measure(const cv::Mat& plane, const BackgroundEstimator& background,
                                     float sign, double threshold, const Candidate& c,
@@ -74,7 +77,7 @@ bool RadialSymmetryRefiner::measureT(const cv::Mat& plane, const BackgroundEstim
         return false;
     if (std::hypot(ex - cx0, ey - cy0) > 0.75 * diameter_px_)
         return false;
-    return moments(ww, wh, ex, ey, area, win.x, win.y, d);
+    return moments(ww, wh, ex, ey, area, win.x, win.y, background.noiseSigma(), d);
 }
 
 void RadialSymmetryRefiner::smoothedGradients(int ww, int wh) {
@@ -170,12 +173,12 @@ void RadialSymmetryRefiner::fitCentre(int ww, int wh, double& ex, double& ey) co
 }
 
 bool RadialSymmetryRefiner::moments(int ww, int wh, double ex, double ey, double area, int win_x,
-                                    int win_y, Detection& d) const {
+                                    int win_y, double noise_sigma, Detection& d) const {
     // Moments about the centre (trackpy's mass, size and eccentricity) in a disc of the
     // expected diameter.
     const double r_mask = std::max(1.0, std::floor(0.5 * diameter_px_));
     const double r_mask2 = r_mask * r_mask;
-    double mass = 0, r2 = 0, c2 = 0, s2 = 0, mx = 0, my = 0;
+    double mass = 0, r2 = 0, c2 = 0, s2 = 0;
     const int y_lo = std::max(0, static_cast<int>(std::floor(ey - r_mask)));
     const int y_hi = std::min(wh - 1, static_cast<int>(std::ceil(ey + r_mask)));
     const int x_lo = std::max(0, static_cast<int>(std::floor(ex - r_mask)));
@@ -190,8 +193,6 @@ bool RadialSymmetryRefiner::moments(int ww, int wh, double ex, double ey, double
             const double v = std::max(0.0f, window_[static_cast<std::size_t>(y * ww + x)]);
             mass += v;
             r2 += v * rr;
-            mx += v * x;
-            my += v * y;
             if (rr > 0.25) {
                 c2 += v * (dx * dx - dy * dy) / rr;
                 s2 += v * 2.0 * dx * dy / rr;
@@ -209,14 +210,12 @@ bool RadialSymmetryRefiner::moments(int ww, int wh, double ex, double ey, double
     d.mass = mass;
     d.size_px = std::sqrt(r2 / mass);
     d.eccentricity = ecc;
-    // The darker cap pulls the signal centroid towards itself; centre minus centroid points
-    // away from the cap.
-    const Vec2 offset{ex - mx / mass, ey - my / mass};
-    if (offset.norm() > min_cap_offset_fraction_ * 0.5 * diameter_px_) {
-        d.cap_direction = offset.normalized();
-    } else {
-        d.cap_direction.reset();
-    }
+    // The cap: a separate measurement around the centre just found (CapEstimator.h).
+    const CapMeasurement cap =
+        measureCap(CapEstimatorInput{window_.data(), ww, wh, ex, ey, diameter_px_, noise_sigma,
+                                     min_cap_offset_fraction_, cap_offset_floor_});
+    d.cap_direction = cap.direction;
+    d.cap_confidence = cap.confidence;
     return true;
 }
 

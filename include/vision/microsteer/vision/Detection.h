@@ -22,6 +22,9 @@ struct Detection {
     // Unit vector (image axes, y down) from the intensity-weighted centroid to the geometric
     // centre: points away from the darker cap. Unset when the offset is too small to trust.
     std::optional<Vec2> cap_direction;
+    // 1 − the probability that pixel noise alone made an offset this large (0 when there is
+    // no cap_direction): above 0.99 the cap direction is a measurement, not noise.
+    double cap_confidence{0.0};
 };
 
 }  // namespace microsteer::vision

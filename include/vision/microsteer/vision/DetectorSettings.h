@@ -75,6 +75,10 @@ struct DetectorSettings {
     // Cap direction is reported when the centroid–centre offset exceeds this fraction of the
     // radius (below it the estimate is noise).
     double min_cap_offset_fraction{0.02};
+    // A symmetric bead's own centroid–centre offset (rms per axis, fraction of the radius: a
+    // centre error, oblique light, a neighbour), which the cap confidence must not take for a
+    // cap (detector/CapEstimator.h; measured in docs/tracking.md "Cap direction").
+    double cap_offset_floor{0.06};
 };
 
 }  // namespace microsteer::vision

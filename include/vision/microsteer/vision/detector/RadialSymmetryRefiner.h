@@ -4,7 +4,7 @@
 // connected region above threshold (size filter), the radial-symmetry centre (Parthasarathy,
 // Nat. Methods 2012) from Roberts-cross gradients smoothed 3×3, iterated three times on an
 // annulus around the estimate, then trackpy's moments in a disc of the expected diameter
-// (mass, radius of gyration, eccentricity) and the cap direction (centroid → centre).
+// (mass, radius of gyration, eccentricity) and the cap (CapEstimator).
 
 #include <opencv2/core/mat.hpp>
 
@@ -37,7 +37,7 @@ class RadialSymmetryRefiner {
     // The radial-symmetry centre starting from (ex, ey), window coordinates.
     void fitCentre(int ww, int wh, double& ex, double& ey) const;
     bool moments(int ww, int wh, double ex, double ey, double area, int win_x, int win_y,
-                 Detection& d) const;
+                 double noise_sigma, Detection& d) const;
 
     double diameter_px_;
     double min_diameter_px_;
@@ -47,6 +47,7 @@ class RadialSymmetryRefiner {
     double min_mass_;
     double max_eccentricity_;
     double min_cap_offset_fraction_;
+    double cap_offset_floor_;
     ConnectedRegion region_;
     std::vector<float> window_;
     std::vector<float> grad_x_;
