@@ -183,7 +183,8 @@ TEST(CliRun, AnUnwritableRecordingFolderIsAnError) {
 TEST(CliRun, BadFlagsAndValuesAreOneLineErrorsWithStatusTwo) {
     for (const char* args :
          {"run --frobnicate", "run --frames ten", "run --frames -3", "run --controller fast",
-          "run --select 1", "nosuchcommand", "trials --task swim", "trials --trials 0"}) {
+          "run --select 1", "nosuchcommand", "trials --task swim", "trials --trials 0",
+          "trials --world pretty", "run --world pretty", "realism --frames 0"}) {
         const Outcome o = runCli(args);
         EXPECT_EQ(o.status, 2) << args << ": " << o.output;
         EXPECT_EQ(std::count(o.output.begin(), o.output.end(), '\n'), 1)
@@ -247,6 +248,14 @@ TEST(CliTrials, JsonSummaryHasTheDocumentedKeys) {
                             "\"hold_radius_um_median\"", "\"path_rms_um\":null",
                             "\"latency_ms_median\"", "\"latency_ms_p99\""})
         EXPECT_NE(o.output.find(key), std::string::npos) << key << " in " << o.output;
+}
+
+TEST(CliTrials, WorldRealisticIsInTheSummary) {
+    const Outcome o = runCli(
+        "trials --world realistic --task target --trials 1 --seed 7 --distance-um 40 --json");
+    ASSERT_EQ(o.status, 0) << o.output;
+    EXPECT_NE(o.output.find("\"world\":\"realistic\""), std::string::npos) << o.output;
+    EXPECT_NE(o.output.find("\"success_rate\":1.0"), std::string::npos) << o.output;
 }
 
 TEST(CliTrials, ProgressOnlyOnATerminalAndPerTrialLinesWithVerbose) {

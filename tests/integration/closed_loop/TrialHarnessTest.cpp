@@ -30,6 +30,27 @@ TEST(TrialHarness, AdaptiveReachesTargetsWithinThreeTimesTheStraightLineTime) {
     EXPECT_GT(latencies.size(), 100u);
 }
 
+// The realistic picture (docs/simulation.md): the tracker still follows the robot and the
+// adaptive controller still arrives. The 100-trial figures are in docs/performance.md.
+TEST(TrialHarness, AdaptiveReachesTargetsInTheRealisticWorld) {
+    TrialConfig config;
+    config.task = TrialTask::Target;
+    config.world = sim::WorldPreset::Realistic;
+    config.seed = 100;
+    config.hold_s = 4.0;
+    std::vector<TrialResult> results;
+    std::vector<double> latencies;
+    for (int i = 0; i < 3; ++i)
+        results.push_back(runTrial(config, i, latencies));
+    const TrialSummary s = summarize(config, results, latencies);
+    for (const TrialResult& r : results)
+        EXPECT_TRUE(r.success) << "trial " << r.index << ": " << r.failure;
+    ASSERT_TRUE(s.time_ratio_median);
+    EXPECT_LE(*s.time_ratio_median, 1.5);
+    ASSERT_TRUE(s.hold_radius_um_median);
+    EXPECT_LE(*s.hold_radius_um_median, 8.0);
+}
+
 TEST(TrialHarness, AdaptiveFollowsAnSCurveCloserThanThePaperMode) {
     TrialConfig config;
     config.task = TrialTask::Path;
