@@ -14,6 +14,7 @@ add_executable(microsteer-cli
   RunCommand.cpp
   SessionOptions.cpp
   SettingsTableCommand.cpp
+  RealismCommand.cpp
   TrialsCommand.cpp
   CalibrateCoilsCommand.cpp
   CalibrateFrameCommand.cpp

@@ -21,5 +21,6 @@ int calibrateFrameCommand(const CommandArgs& args, std::ostream& out, std::ostre
 int listDevicesCommand(const CommandArgs& args, std::ostream& out, std::ostream& err);
 int analyzeCommand(const CommandArgs& args, std::ostream& out, std::ostream& err);
 int settingsTableCommand(const CommandArgs& args, std::ostream& out, std::ostream& err);
+int realismCommand(const CommandArgs& args, std::ostream& out, std::ostream& err);
 
 }  // namespace microsteer::cli

@@ -114,6 +114,7 @@ int trialsCommand(const CommandArgs& args, std::ostream& out, std::ostream& err)
         .option("fps", "F", "camera frame rate", "30")
         .option("latency-ms", "L", "extra actuation latency of the coils", "0")
         .option("distractors", "M", "other particles in view", "6")
+        .option("world", "default|realistic", "the picture (docs/simulation.md)", "default")
         .option("distance-um", "R", "target task: distance to the target", "150")
         .option("camera-rotation-deg", "A",
                 "the simulated camera turned by A deg against the coils (simulation.md)", "0")
@@ -196,6 +197,11 @@ int trialsCommand(const CommandArgs& args, std::ostream& out, std::ostream& err)
             "renders the field once per frame)");
     if (config.rolling_amplitude_mT > 50.0)
         throw UsageError("trials: --rolling-amplitude-mt must be at most 50");
+    const std::optional<sim::WorldPreset> world = sim::parseWorldPreset(p.get("world"));
+    if (!world)
+        throw UsageError("trials: --world must be default or realistic, got '" + p.get("world") +
+                         "'");
+    config.world = *world;
     const long long jobs = p.getInt("jobs");
     if (jobs < 1 || jobs > 64)
         throw UsageError("trials: --jobs must be in 1..64");
@@ -259,6 +265,7 @@ int trialsCommand(const CommandArgs& args, std::ostream& out, std::ostream& err)
         j["controller"] = mode;
         j["magnetic"] = magnetic;
         j["field_mT"] = pipeline::trialFieldMagnitude_mT(config);
+        j["world"] = std::string(sim::worldPresetName(config.world));
         j["trials"] = s.trials;
         j["success_rate"] = s.success_rate;
         j["time_ratio_median"] = orNull(s.time_ratio_median);

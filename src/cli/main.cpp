@@ -37,6 +37,8 @@ constexpr std::array<Command, 8> kCommands{{
      microsteer::cli::analyzeCommand},
     {"settings-table", "every setting's range and default, as the table in docs/settings.md",
      microsteer::cli::settingsTableCommand},
+    {"realism", "background spectrum and bead profile: real bright-field vs simulated frames",
+     microsteer::cli::realismCommand},
 }};
 
 void printUsage(std::ostream& out) {
