@@ -12,9 +12,11 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -83,6 +85,58 @@ void BM_RoiTracking(benchmark::State& state) {
 }
 BENCHMARK(BM_RoiTracking)->Args({1280, 1024})->Args({2048, 1536})->Unit(benchmark::kMicrosecond);
 
+// The memory floor of one frame: one memcpy of its pixels, timed in the same iteration as the
+// detection it is compared with, so the ratio holds however loaded the machine is.
+class MemoryPassRatio {
+  public:
+    explicit MemoryPassRatio(const cv::Mat& image)
+        : image_(image), copy_(image.total() * image.elemSize()) {
+        detect_s_.reserve(1 << 16);
+        memcpy_s_.reserve(1 << 16);
+    }
+    // Times one memcpy of the frame, then `detect()`; returns the detection's seconds.
+    template <class Detect>
+    double time(Detect&& detect) {
+        using Clock = std::chrono::steady_clock;
+        const auto t0 = Clock::now();
+        std::memcpy(copy_.data(), image_.data, copy_.size());
+        benchmark::ClobberMemory();
+        const auto t1 = Clock::now();
+        detect();
+        const auto t2 = Clock::now();
+        const double m = std::chrono::duration<double>(t1 - t0).count();
+        const double d = std::chrono::duration<double>(t2 - t1).count();
+        if (memcpy_s_.size() < memcpy_s_.capacity()) {
+            memcpy_s_.push_back(m);
+            detect_s_.push_back(d);
+        }
+        return d;
+    }
+    // Medians of both, and their ratio, as counters.
+    void report(benchmark::State& state) {
+        const auto median = [](std::vector<double>& v) {
+            std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2),
+                             v.end());
+            return v[v.size() / 2];
+        };
+        if (memcpy_s_.empty())
+            return;
+        const double m = median(memcpy_s_);
+        const double d = median(detect_s_);
+        state.counters["memcpy_ms"] = 1e3 * m;
+        state.counters["detect_ms"] = 1e3 * d;
+        state.counters["x_memcpy"] = d / m;
+    }
+
+  private:
+    const cv::Mat& image_;
+    std::vector<unsigned char> copy_;
+    std::vector<double> detect_s_;
+    std::vector<double> memcpy_s_;
+};
+
+// Full-frame detection of a simulated frame; arguments: width, height, threads (1: one band on
+// the calling thread; 2: two row bands, one on the detector's persistent worker).
 void BM_FullFrameDetection(benchmark::State& state) {
     cv::setNumThreads(1);
     PixelVec robot;
@@ -90,16 +144,23 @@ void BM_FullFrameDetection(benchmark::State& state) {
         simulatedFrame(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)), robot);
     BlobDetector detector{DetectorSettings{}};
     std::vector<Detection> dets;
+    MemoryPassRatio ratio(image);
     for (auto _ : state) {
-        if (!detector.detect(image, dets))
-            state.SkipWithError("detect failed");
-        benchmark::DoNotOptimize(dets.data());
+        state.SetIterationTime(ratio.time([&] {
+            if (!detector.detect(image, dets))
+                state.SkipWithError("detect failed");
+            benchmark::DoNotOptimize(dets.data());
+        }));
     }
     state.counters["detections"] = static_cast<double>(dets.size());
+    ratio.report(state);
 }
 BENCHMARK(BM_FullFrameDetection)
-    ->Args({2048, 1536})
+    ->ArgNames({"w", "h"})
     ->Args({1280, 1024})
+    ->Args({2048, 1536})
+    ->Args({4096, 3000})
+    ->UseManualTime()
     ->Unit(benchmark::kMillisecond);
 
 // ---- bulk_water: ours against SimpleBlobDetector --------------------------------------------
@@ -182,12 +243,16 @@ void BM_BulkWater_Ours(benchmark::State& state) {
     BlobDetector detector(bulkWaterSettings());
     std::vector<Detection> dets;
     std::size_t f = 0;
+    MemoryPassRatio ratio(data->green[0]);  // every frame has the same size
     for (auto _ : state) {
-        if (!detector.detect(data->green[f], dets))
-            state.SkipWithError("detect failed");
-        benchmark::DoNotOptimize(dets.data());
+        state.SetIterationTime(ratio.time([&] {
+            if (!detector.detect(data->green[f], dets))
+                state.SkipWithError("detect failed");
+            benchmark::DoNotOptimize(dets.data());
+        }));
         f = (f + 1) % data->green.size();
     }
+    ratio.report(state);
     long hit = 0, total = 0;
     double sum2 = 0.0;
     std::vector<PixelVec> pts;
@@ -201,7 +266,7 @@ void BM_BulkWater_Ours(benchmark::State& state) {
     state.counters["recall"] = static_cast<double>(hit) / static_cast<double>(total);
     state.counters["rms_px"] = std::sqrt(sum2 / static_cast<double>(hit));
 }
-BENCHMARK(BM_BulkWater_Ours)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BulkWater_Ours)->UseManualTime()->Unit(benchmark::kMillisecond);
 
 cv::Ptr<cv::SimpleBlobDetector> tunedSimpleBlobDetector() {
     cv::SimpleBlobDetector::Params p;

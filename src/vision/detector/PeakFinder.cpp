@@ -7,9 +7,11 @@
 
 namespace microsteer::vision {
 
-void PeakFinder::begin(int cols, int rows, float floor, int radius) {
+void PeakFinder::begin(int cols, int rows, float floor, int radius, int keep_begin, int keep_end) {
     floor_ = floor;
     radius_ = radius;
+    keep_begin_ = keep_begin;
+    keep_end_ = keep_end;
     pending_.clear();
     // Candidates are map pixels and the pending ones are at most the map rows within the
     // separation: those bounds are reserved once per map size, so the buffers never grow in
@@ -67,6 +69,8 @@ void PeakFinder::confirm(const CandidateMap& map, int last_row) {
         const int y = pending_[done].y;
         if (y > last_row)
             break;
+        if (y < keep_begin_ || y >= keep_end_)
+            continue;
         const float* s = m + static_cast<std::size_t>(y) * w;
         const float v = s[x];
         if ((y > 0 && s[x - w] > v) || (y + 1 < h && s[x + w] > v))
@@ -88,7 +92,7 @@ void PeakFinder::confirm(const CandidateMap& map, int last_row) {
             larger = rowLarger(y - dy) || (dy > 0 && rowLarger(y + dy));
         if (larger)
             continue;
-        candidates_.push_back({x * fac + fac / 2, y * fac + fac / 2, v});
+        candidates_.push_back({x * fac + fac / 2, (y + map.first_row) * fac + fac / 2, v});
     }
     // Only the rows still waiting for their lower neighbours stay (at most radius + 1).
     pending_.erase(pending_.begin(), pending_.begin() + static_cast<std::ptrdiff_t>(done));

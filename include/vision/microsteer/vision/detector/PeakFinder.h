@@ -12,7 +12,8 @@
 
 namespace microsteer::vision {
 
-// A local maximum of the candidate map, in plane pixels (the centre of its map pixel).
+// A local maximum of the candidate map, in plane pixels (the centre of its map pixel; a row
+// band's map says which whole-map row its first row is).
 struct Candidate {
     int x_px;
     int y_px;
@@ -23,7 +24,10 @@ class PeakFinder {
   public:
     // Before a map of cols × rows is produced. `floor` is in map units, `radius` in map
     // pixels; both bounds of the buffers are reserved here, so they never grow in steady state.
-    void begin(int cols, int rows, float floor, int radius);
+    // Only maxima in map rows [keep_begin, keep_end) become candidates (a row band keeps its
+    // own rows; the rows of its overlap are there to be compared with); by default all.
+    void begin(int cols, int rows, float floor, int radius, int keep_begin = 0,
+               int keep_end = 1 << 30);
     // Row y of the map is complete.
     void rowDone(const CandidateMap& map, int y) {
         flagRow(map, y);
@@ -45,6 +49,8 @@ class PeakFinder {
 
     float floor_{0.0f};
     int radius_{1};
+    int keep_begin_{0};
+    int keep_end_{0};
     std::vector<unsigned char> row_flags_;
     std::vector<Pixel> pending_;  // flagged map pixels not yet confirmed, in raster order
     std::vector<Candidate> candidates_;
