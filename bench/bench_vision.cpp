@@ -143,6 +143,7 @@ void BM_FullFrameDetection(benchmark::State& state) {
     const cv::Mat image =
         simulatedFrame(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)), robot);
     BlobDetector detector{DetectorSettings{}};
+    detector.setThreads(static_cast<int>(state.range(2)));
     std::vector<Detection> dets;
     MemoryPassRatio ratio(image);
     for (auto _ : state) {
@@ -153,13 +154,17 @@ void BM_FullFrameDetection(benchmark::State& state) {
         }));
     }
     state.counters["detections"] = static_cast<double>(dets.size());
+    state.counters["bands"] = detector.lastBands();
     ratio.report(state);
 }
 BENCHMARK(BM_FullFrameDetection)
-    ->ArgNames({"w", "h"})
-    ->Args({1280, 1024})
-    ->Args({2048, 1536})
-    ->Args({4096, 3000})
+    ->ArgNames({"w", "h", "threads"})
+    ->Args({1280, 1024, 1})
+    ->Args({2048, 1536, 1})
+    ->Args({4096, 3000, 1})
+    ->Args({1280, 1024, 2})
+    ->Args({2048, 1536, 2})
+    ->Args({4096, 3000, 2})
     ->UseManualTime()
     ->Unit(benchmark::kMillisecond);
 

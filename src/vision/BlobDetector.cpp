@@ -13,8 +13,12 @@ BlobDetector::BlobDetector(DetectorSettings settings)
     , geometry_(DetectorGeometry::of(settings_))
     , bandpass_(settings_.refinement == Refinement::MaskedCentroid)
     , background_(settings_.background_scale_px)
-    , radial_(settings_, geometry_)
+    , bands_{RowBand(settings_, geometry_), RowBand(settings_, geometry_)}
     , centroid_(settings_, geometry_) {}
+
+void BlobDetector::setThreads(int threads) {
+    threads_ = std::clamp(threads, 1, 2);
+}
 
 Result<void> BlobDetector::detect(const cv::Mat& image, std::vector<Detection>& out) {
     return run(image, cv::Rect(0, 0, image.cols, image.rows), out);
@@ -27,7 +31,12 @@ Result<void> BlobDetector::detectInRegion(const cv::Mat& image, cv::Rect roi_px,
 
 Result<void> BlobDetector::run(const cv::Mat& image, cv::Rect roi, std::vector<Detection>& out) {
     out.clear();
-    peaks_.clear();
+    for (RowBand& band : bands_) {
+        band.peaks.clear();
+        band.found.clear();
+    }
+    last_candidates_ = 0;
+    last_bands_ = 1;
     plane_ = cv::Mat();  // lastCoverage() must not look at an earlier frame
     if (image.empty()) {
         return makeError(ErrorCategory::InvalidArgument,
@@ -49,16 +58,32 @@ Result<void> BlobDetector::run(const cv::Mat& image, cv::Rect roi, std::vector<D
     plane_ = channels_.select(image, region_, settings_.channel);
     background_.estimate(plane_);
     decidePolarityAndThreshold();
-    findCandidates();
 
-    const float sign = static_cast<float>(polarity_sign_);
-    for (const Candidate& c : peaks_.candidates()) {
-        Detection d;
-        const bool ok = bandpass_
-                            ? centroid_.measure(map_, last_threshold_, c, d)
-                            : radial_.measure(plane_, background_, sign, last_threshold_, c, d);
-        if (ok)
-            out.push_back(d);
+    // Two bands split the map rows in halves; each reports its own rows' detections, so band 0's
+    // followed by band 1's are the one band's list in its (raster) order.
+    const int map_rows = plane_.rows / mapFactor();
+    last_bands_ = bandsFor(map_rows);
+    bands_[0].own_begin = 0;
+    bands_[0].own_end = last_bands_ == 1 ? map_rows : map_rows / 2;
+    bands_[1].own_begin = bands_[0].own_end;
+    bands_[1].own_end = map_rows;
+    if (last_bands_ == 2) {
+        if (!worker_)
+            worker_ = std::make_unique<BandWorker>();
+        struct Job {
+            BlobDetector* detector;
+            RowBand* band;
+        } job{this, &bands_[1]};
+        worker_->start(&BlobDetector::searchBandJob, &job);
+        searchBand(bands_[0]);
+        worker_->wait();
+    } else {
+        searchBand(bands_[0]);
+    }
+    for (int b = 0; b < last_bands_; ++b) {
+        const RowBand& band = bands_[static_cast<std::size_t>(b)];
+        last_candidates_ += band.peaks.candidates().size();
+        out.insert(out.end(), band.found.begin(), band.found.end());
     }
     merger_.merge(out, geometry_.separation_px);
     for (Detection& d : out) {
@@ -84,25 +109,60 @@ void BlobDetector::decidePolarityAndThreshold() {
                        settings_.min_threshold_steps * background_.quantisationStep());
 }
 
-void BlobDetector::findCandidates() {
+int BlobDetector::mapFactor() const {
     // The band pass is at full resolution; the smoothed signal is shrunk, but never below three
     // map pixels across.
     const int f =
         bandpass_ ? 1 : std::min(geometry_.downsample, std::min(plane_.cols, plane_.rows) / 3);
-    const int fac = std::max(1, f);
+    return std::max(1, f);
+}
+
+int BlobDetector::bandsFor(int map_rows) const {
+    // The band pass's refinement reads the map around a moving centre (no fixed overlap), and
+    // float sums in another order are not the same bit for bit: those stay one band, as do
+    // frames too small to repay the hand-over.
+    const bool splittable = !bandpass_ && plane_.depth() != CV_32F;
+    return threads_ == 2 && splittable && map_rows >= kMinMapRowsForTwoBands ? 2 : 1;
+}
+
+void BlobDetector::searchBandJob(void* context) {
+    struct Job {
+        BlobDetector* detector;
+        RowBand* band;
+    };
+    const Job* job = static_cast<const Job*>(context);
+    job->detector->searchBand(*job->band);
+}
+
+void BlobDetector::searchBand(RowBand& band) {
+    const int fac = mapFactor();
     // The smoothed map of an object that just reaches the threshold everywhere is ≈ half of
     // it at the centre (disc area over box area, minus the halo); below that it is noise.
     const auto floor = static_cast<float>(0.3 * last_threshold_);
     const int radius =
         std::max(1, static_cast<int>(std::lround(0.5 * geometry_.separation_px / fac)));
-    peaks_.begin(plane_.cols / fac, plane_.rows / fac, floor, radius);
     const float sign = static_cast<float>(polarity_sign_);
+    const int map_rows = plane_.rows / fac;
+    // The overlap: every own row's separation window lies inside the band's map.
+    const int first = std::max(0, band.own_begin - radius);
+    const int end = std::min(map_rows, band.own_end + radius);
+    band.peaks.begin(plane_.cols / fac, end - first, floor, radius, band.own_begin - first,
+                     band.own_end - first);
     if (bandpass_) {
-        band_pass_.compute(plane_, geometry_.diameter_px, sign, map_, peaks_);
+        band_pass_.compute(plane_, geometry_.diameter_px, sign, band.map, band.peaks);
     } else {
-        smoothed_.compute(plane_, fac, geometry_.diameter_px, sign, background_, map_, peaks_);
+        band.smoothed.compute(plane_, fac, geometry_.diameter_px, sign, background_, first, end,
+                              band.map, band.peaks);
     }
-    peaks_.end(map_);
+    band.peaks.end(band.map);
+    for (const Candidate& c : band.peaks.candidates()) {
+        Detection d;
+        const bool ok = bandpass_
+                            ? centroid_.measure(band.map, last_threshold_, c, d)
+                            : band.radial.measure(plane_, background_, sign, last_threshold_, c, d);
+        if (ok)
+            band.found.push_back(d);
+    }
 }
 
 double BlobDetector::lastCoverage(PixelVec centre_px, double radius_px) const {

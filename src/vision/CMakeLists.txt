@@ -1,10 +1,12 @@
-# vision: detection and tracking. core + OpenCV imgproc; no Qt, no threads.
+# vision: detection and tracking. core + OpenCV imgproc; no Qt. One thread of its own: the
+# detector's second row band (detector/BandWorker), only when asked for.
 # BlobDetector composes the stages in detector/ (one file each, docs/tracking.md).
 add_library(microsteer_vision STATIC
   BlobDetector.cpp
   SettingsEstimator.cpp
   detector/BackgroundEstimator.cpp
   detector/BandPass.cpp
+  detector/BandWorker.cpp
   detector/ChannelSelector.cpp
   detector/ConnectedRegion.cpp
   detector/DetectorGeometry.cpp

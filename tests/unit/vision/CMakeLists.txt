@@ -1,7 +1,7 @@
 microsteer_add_gtest(microsteer_vision_tests
   SOURCES RealDataTest.cpp SimulatedAccuracyTest.cpp DetectorFormatsTest.cpp RobotTrackerLostTest.cpp
     DetectorGoldenTest.cpp SettingsEstimatorTest.cpp ScaledCameraDataTest.cpp
-    AutoSettingsRealDataTest.cpp
+    AutoSettingsRealDataTest.cpp TwoBandDetectionTest.cpp
     detector/ChannelSelectorTest.cpp detector/BackgroundEstimatorTest.cpp detector/CandidateMapTest.cpp
     detector/PeakFinderTest.cpp detector/ConnectedRegionTest.cpp detector/RefinerTest.cpp
     detector/DuplicateMergerTest.cpp

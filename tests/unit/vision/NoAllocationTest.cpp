@@ -99,15 +99,16 @@ TEST(NoAllocation, RoiTrackingOnColourFrames) {
 
 // Full-frame detection with both refinements, cycling through a few frames once each has been
 // seen (the detections vector keeps the capacity of the most crowded one).
-long allocationsDuringFullFrameDetection(Refinement refinement, std::size_t& detections) {
+long allocationsDuringFullFrameDetection(Refinement refinement, std::size_t& detections,
+                                         int threads = 1) {
     sim::SimulationSettings s;
     s.width_px = 640;
-    s.height_px = 512;
+    s.height_px = threads == 2 ? 1100 : 512;  // two bands need 2 × 256 map rows
     const ImageToLab geo = s.imageToLab();
     sim::BrightFieldRenderer renderer(s);
     std::mt19937 rng(3);
     std::uniform_real_distribution<double> x(20.0, 620.0);
-    std::uniform_real_distribution<double> y(20.0, 492.0);
+    std::uniform_real_distribution<double> y(20.0, s.height_px - 20.0);
     std::vector<cv::Mat> frames(5);
     for (cv::Mat& m : frames) {
         GroundTruth truth;
@@ -118,9 +119,11 @@ long allocationsDuringFullFrameDetection(Refinement refinement, std::size_t& det
     DetectorSettings settings;
     settings.refinement = refinement;
     BlobDetector detector(settings);
+    detector.setThreads(threads);
     std::vector<Detection> dets;
     for (const cv::Mat& m : frames)
         EXPECT_TRUE(detector.detect(m, dets));
+    EXPECT_EQ(detector.lastBands(), threads);
     long during = 0;
     detections = 0;
     for (int k = 0; k < kCountedFrames; ++k) {
@@ -138,6 +141,13 @@ TEST(NoAllocation, FullFrameDetectionRadialSymmetry) {
     std::size_t detections = 0;
     EXPECT_EQ(allocationsDuringFullFrameDetection(Refinement::RadialSymmetry, detections), 0);
     // Most of the 30 random beads per frame are found (a few overlap or touch the border).
+    EXPECT_GT(detections, static_cast<std::size_t>(kCountedFrames) * 20);
+}
+
+TEST(NoAllocation, FullFrameDetectionTwoBands) {
+    // The worker thread is started by the first frame; the hand-overs allocate nothing.
+    std::size_t detections = 0;
+    EXPECT_EQ(allocationsDuringFullFrameDetection(Refinement::RadialSymmetry, detections, 2), 0);
     EXPECT_GT(detections, static_cast<std::size_t>(kCountedFrames) * 20);
 }
 
