@@ -226,7 +226,9 @@ TEST(EventLog, AnInjectedFaultReachesVerboseAndTheRecordingsEventsFile) {
     EXPECT_NE(csv.find("," + coils + ",connect,info,"), std::string::npos) << csv;
     EXPECT_NE(csv.find("," + coils + ",arm,info,armed,"), std::string::npos) << csv;
     EXPECT_NE(csv.find(",loop,fault latched,fault,"), std::string::npos) << csv;
-    EXPECT_NE(csv.find("overcurrent"), std::string::npos) << csv;
+    // The flags the host saw first: 0x1 from a STATUS, 0x20 from the NACK, or both
+    // (CliFaultExit); the latched fault names them either way.
+    EXPECT_NE(csv.find("[flags 0x"), std::string::npos) << csv;
     EXPECT_NE(output.find(" events, "), std::string::npos) << output;
 }
 
