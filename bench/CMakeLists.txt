@@ -10,6 +10,7 @@ function(microsteer_add_benchmark name)
   microsteer_target_defaults(${name})
 endfunction()
 
+microsteer_add_benchmark(bench_core SOURCES bench_core.cpp LIBS microsteer_core)
 microsteer_add_benchmark(bench_sim SOURCES bench_sim.cpp LIBS microsteer_sim)
 microsteer_add_benchmark(bench_camera SOURCES bench_camera.cpp LIBS microsteer_camera)
 microsteer_add_benchmark(bench_control SOURCES bench_control.cpp LIBS microsteer_control)
