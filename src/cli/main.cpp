@@ -19,7 +19,7 @@ struct Command {
 };
 
 // Add a line here for every command of Commands.h.
-constexpr std::array<Command, 8> kCommands{{
+constexpr std::array<Command, 9> kCommands{{
     {"detect", "find and link particles in a video or image sequence (CSV out)",
      microsteer::cli::detectCommand},
     {"run", "run the closed loop headless on a source and coils; print statistics",
