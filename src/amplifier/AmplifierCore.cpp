@@ -28,7 +28,12 @@ constexpr std::uint32_t bit(coils::CoilFault f) {
 }  // namespace
 
 AmplifierCore::AmplifierCore(AmplifierConfig config)
-    : config_(std::move(config)), rng_(config_.seed), temperature_C_(config_.ambient_C) {}
+    : config_(std::move(config)), rng_(config_.seed), temperature_C_(config_.ambient_C) {
+    if (config_.protocol == AmplifierProtocol::SerialTransfer)
+        lab_firmware_.emplace(LabFirmwareKind::MainNewArduino);
+    else if (config_.protocol == AmplifierProtocol::SerialTransferMain2)
+        lab_firmware_.emplace(LabFirmwareKind::Main2);
+}
 
 void AmplifierCore::injectOvercurrentAt(Micros at, std::size_t channel) {
     overcurrent_at_ = at;
@@ -236,16 +241,32 @@ void AmplifierCore::handleSerialTransfer(const st::Packet& p, Micros now) {
         log(now, AmplifierEventKind::Connected, "connected: first command packet");
         connected_ = true;
     }
-    const auto values = st::decodeCommandPayload(config_.layout, p.payload);
-    if (values) {
-        CoilCurrents_A a{};
-        for (std::size_t i = 0; i < kCoilCount; ++i) {
-            a[i] = (*values)[static_cast<std::size_t>(st::Field::Coil1) + i];
-        }
-        if (withinLimits(a))
-            setpoint_A_ = a;
+    lab_firmware_->receive(p.payload);  // any id, any length: the firmware checks neither
+}
+
+// One pass of the firmware's loop(): its duties become the coils' setpoints, and main_new
+// sends its six readings when 20 ms have passed since the last (line 767).
+void AmplifierCore::runLabFirmware(Micros now) {
+    LabFirmware& fw = *lab_firmware_;
+    fw.loop(static_cast<float>(static_cast<double>(now.count()) / 1e6));  // micros() / 1e6
+    for (std::size_t k = 0; k < kCoilCount; ++k) {
+        const auto& coil = coils::serialtransfer::kFirmwareCoils[k];
+        setpoint_A_[coil.channel] =
+            coil.sign * fw.coils()[k].signedFraction() * config_.full_scale_A[coil.channel];
     }
-    st::appendPacket(output_, 0, st::encodeMeasured(measured_A()));
+    if (fw.kind() != LabFirmwareKind::MainNewArduino)
+        return;
+    if (last_status_sent_ && now - *last_status_sent_ < config_.status_period)
+        return;
+    last_status_sent_ = now;
+    const CoilCurrents_A firmware_order =
+        coils::serialtransfer::firmwareOrderFromHostChannels(measured_A());
+    CoilCurrents_A reported{};
+    for (std::size_t k = 0; k < kCoilCount; ++k) {
+        reported[k] = fw.reportedCurrent_A(k, firmware_order[k],
+                                           0.185 * config_.noise_sigma_A * noise_(rng_));
+    }
+    st::appendPacket(output_, 0, st::encodeMeasured(reported));
 }
 
 void AmplifierCore::tick(Micros now) {
@@ -253,6 +274,14 @@ void AmplifierCore::tick(Micros now) {
     const Micros dt = last_tick_ ? now - *last_tick_ : Micros{0};
     last_tick_ = now;
 
+    if (lab_firmware_)
+        runLabFirmware(now);
+    if (overcurrent_at_ && !overcurrent_fired_ && now >= *overcurrent_at_ && lab_firmware_) {
+        overcurrent_fired_ = true;  // the firmware detects nothing: only its reading shows it
+        log(now, AmplifierEventKind::Fault,
+            "fault: overcurrent on coil " + std::to_string(overcurrent_channel_ + 1) +
+                " (the firmware reports it and carries on)");
+    }
     if (overcurrent_at_ && !overcurrent_fired_ && now >= *overcurrent_at_) {
         overcurrent_fired_ = true;
         faults_ |= bit(coils::CoilFault::Overcurrent);

@@ -3,6 +3,7 @@
 add_library(microsteer_amplifier STATIC
   AmplifierCore.cpp
   AmplifierEvent.cpp
+  LabFirmware.cpp
 )
 target_link_libraries(microsteer_amplifier PUBLIC microsteer_core microsteer_coils_interface
   microsteer_coils_wire)

@@ -36,18 +36,50 @@ CurrentEncoding encodingOf(WireProtocol protocol) {
 }
 
 // The host's limits in the wire's own units, toward zero, so that "within the limit" means the
-// same before and after encoding.
-CoilCurrents_A onTheWiresGrid(const CoilCurrents_A& limits_A, WireProtocol protocol) {
+// same before and after encoding. A SerialTransfer firmware clips a duty above 1 coil by coil
+// (main_new_arduino.ino line 339), which would turn the field: its limit is the full scale.
+CoilCurrents_A onTheWiresGrid(const AmplifierDriverOptions& options, WireProtocol protocol) {
     CoilCurrents_A grid{};
-    for (std::size_t i = 0; i < kCoilCount; ++i)
-        grid[i] = quantiseTowardZero_A(encodingOf(protocol), limits_A[i]);
+    for (std::size_t i = 0; i < kCoilCount; ++i) {
+        double limit = options.max_current_A[i];
+        if (isSerialTransfer(protocol) && options.full_scale_A[i] < limit)
+            limit = options.full_scale_A[i];
+        grid[i] = quantiseTowardZero_A(encodingOf(protocol), limit);
+    }
     return grid;
+}
+
+std::unique_ptr<LinkProtocol> makeLink(WireProtocol protocol, const serialtransfer::Layout& layout,
+                                       const CoilCurrents_A& full_scale_A) {
+    switch (protocol) {
+        case WireProtocol::V1:
+            break;
+        case WireProtocol::SerialTransfer:
+            return std::make_unique<SerialTransferLink>(SerialTransferFirmware::MainNewArduino,
+                                                        layout, full_scale_A);
+        case WireProtocol::SerialTransferMain2:
+            return std::make_unique<SerialTransferLink>(SerialTransferFirmware::Main2, layout,
+                                                        full_scale_A);
+    }
+    return std::make_unique<V1Link>();
 }
 
 }  // namespace
 
 const char* toString(WireProtocol protocol) {
-    return protocol == WireProtocol::V1 ? "v1" : "serialtransfer";
+    switch (protocol) {
+        case WireProtocol::V1:
+            return "v1";
+        case WireProtocol::SerialTransfer:
+            return "serialtransfer";
+        case WireProtocol::SerialTransferMain2:
+            return "serialtransfer-main2";
+    }
+    return "?";
+}
+
+bool isSerialTransfer(WireProtocol protocol) {
+    return protocol != WireProtocol::V1;
 }
 
 Result<WireProtocol> parseWireProtocol(std::string_view text) {
@@ -55,9 +87,12 @@ Result<WireProtocol> parseWireProtocol(std::string_view text) {
         return WireProtocol::V1;
     if (text == "serialtransfer")
         return WireProtocol::SerialTransfer;
+    if (text == "serialtransfer-main2")
+        return WireProtocol::SerialTransferMain2;
     return makeError(ErrorCategory::InvalidArgument,
                      "unknown coil protocol '" + std::string(text) +
-                         "': use v1 (microsteer amplifiers) or serialtransfer (Arduino firmware)");
+                         "': use v1 (microsteer amplifiers), serialtransfer (the lab's "
+                         "main_new_arduino firmware) or serialtransfer-main2 (its older main2)");
 }
 
 // Everything only the I/O thread touches.
@@ -71,6 +106,7 @@ struct AmplifierDriver::IoState {
     SteadyTime last_command{};
     SteadyTime last_fresh_command{};  // the newest apply() (or the arm request)
     SteadyTime last_status_request{};
+    SteadyTime last_status{};  // the newest STATUS (ReplyModel::StatusStream's silence)
     std::optional<SteadyTime> first_unanswered;  // oldest request sent since the last reply
     std::uint64_t seen_stop{0};
     std::uint64_t handled_arm{0};
@@ -96,7 +132,7 @@ AmplifierDriver::AmplifierDriver(TransportFactory factory, WireProtocol protocol
     , protocol_(protocol)
     , layout_(std::move(layout))
     , factory_(std::move(factory))
-    , limits_A_(onTheWiresGrid(options.max_current_A, protocol)) {
+    , limits_A_(onTheWiresGrid(options, protocol)) {
     status_.message = "connecting to " + description_;
     thread_ = std::thread([this] { run(); });
 }
@@ -116,7 +152,10 @@ void AmplifierDriver::safeStop() noexcept {
 }
 
 std::string AmplifierDriver::describe() const {
-    return "amplifier (" + std::string(toString(protocol_)) + ") on " + description_;
+    std::string d = "amplifier (" + std::string(toString(protocol_)) + ") on " + description_;
+    if (protocol_ == WireProtocol::SerialTransferMain2)
+        d += " (unconfirmed: the main2 firmware never replies, nothing the coils do is confirmed)";
+    return d;
 }
 
 CoilStatus AmplifierDriver::status() const {
@@ -243,9 +282,8 @@ void AmplifierDriver::run() {
         io_thread_scheduling_ = r.text;
     }
     IoState io;
-    io.link = protocol_ == WireProtocol::V1
-                  ? std::unique_ptr<LinkProtocol>(std::make_unique<V1Link>())
-                  : std::unique_ptr<LinkProtocol>(std::make_unique<SerialTransferLink>(layout_));
+    io.link = makeLink(protocol_, layout_, options_.full_scale_A);
+    const ReplyModel replies = io.link->replyModel();
 
     auto finishConnection = [&](std::optional<Error> error) {
         {
@@ -351,13 +389,10 @@ void AmplifierDriver::run() {
             if (!why.empty())
                 status_.message = why;
         }
-        if (protocol_ == WireProtocol::V1) {
-            if (was_armed)
-                send(LinkRequest::SetCurrents, CoilCurrents_A{});
-            send(LinkRequest::Disarm, CoilCurrents_A{});
-        } else {
-            send(LinkRequest::Disarm, CoilCurrents_A{});  // a command of zeros: no watchdog there
-        }
+        // Without ARM on the wire, DISARM is itself a command of zeros.
+        if (was_armed && io.link->hasArm())
+            send(LinkRequest::SetCurrents, CoilCurrents_A{});
+        send(LinkRequest::Disarm, CoilCurrents_A{});
         if (io.arm_sequence) {
             finishArm(makeError(ErrorCategory::Transient, "arming interrupted: " + why));
         }
@@ -367,6 +402,14 @@ void AmplifierDriver::run() {
         status_.errors_counted = io.link->errors() + io.transport_errors;
     };
 
+    if (isSerialTransfer(protocol_)) {
+        if (Result<void> fs = serialtransfer::validateFullScale(options_.full_scale_A,
+                                                                "the amplifier on " + description_);
+            !fs) {
+            finishConnection(fs.error());
+            return;
+        }
+    }
     auto transport = factory_();
     if (!transport.ok()) {
         onDisconnected(transport.error());
@@ -390,8 +433,23 @@ void AmplifierDriver::run() {
             io.link->decode(std::span(buffer.data(), *r), io.events);
     };
 
-    // Handshake: HELLO for v1; for SerialTransfer a command of zeros must be answered.
-    {
+    // Handshake: HELLO for v1; main_new_arduino's status stream must have begun; main2 never
+    // answers, so a command of zeros on an open port is all there is.
+    if (replies == ReplyModel::None) {
+        send(LinkRequest::Disarm, CoilCurrents_A{});
+        {
+            const std::lock_guard lock(mutex_);
+            status_.message = "connected to the main2 firmware on " + io.transport->describe() +
+                              ": it never replies, so nothing the coils do is confirmed (no "
+                              "measured currents, no fault detection, no watchdog)";
+        }
+        finishConnection(io.disconnected ? std::optional<Error>(makeError(
+                                               ErrorCategory::Disconnected,
+                                               "the port closed during the first command"))
+                                         : std::nullopt);
+        if (io.disconnected)
+            return;
+    } else {
         const LinkRequest hello =
             io.link->hasHandshake() ? LinkRequest::Hello : LinkRequest::Disarm;
         const SteadyTime deadline = SteadyClock::now() + options_.handshake_timeout;
@@ -424,9 +482,10 @@ void AmplifierDriver::run() {
                 } else if (!io.link->hasHandshake() && e.kind == LinkEvent::Kind::Status) {
                     const std::lock_guard lock(mutex_);
                     status_.measured_A = e.measured_A;
-                    status_.message = "connected to SerialTransfer firmware on " +
+                    status_.message = "connected to the main_new_arduino firmware on " +
                                       io.transport->describe() +
-                                      " (it has no watchdog: zeros are sent on every stop)";
+                                      " (its status stream runs; it has no watchdog: zeros are "
+                                      "sent on every stop)";
                     done = true;
                 }
             }
@@ -436,6 +495,7 @@ void AmplifierDriver::run() {
         io.first_unanswered.reset();
         finishConnection(std::nullopt);
     }
+    io.last_status = SteadyClock::now();
     io.seen_stop = stop_generation_.load();
 
     while (!io.disconnected) {
@@ -490,7 +550,11 @@ void AmplifierDriver::run() {
                 {
                     const std::lock_guard lock(mutex_);
                     status_.armed = true;
-                    status_.message = "armed (SerialTransfer: the host is the only watchdog)";
+                    status_.message =
+                        replies == ReplyModel::None
+                            ? "armed, unconfirmed (main2 never replies; the host is the only "
+                              "watchdog)"
+                            : "armed (SerialTransfer: the host is the only watchdog)";
                 }
                 finishArm({});
             }
@@ -534,25 +598,25 @@ void AmplifierDriver::run() {
         }
         now = SteadyClock::now();
         if (io.armed && now - io.last_command >= options_.command_period) {
-            send(protocol_ == WireProtocol::V1 ? LinkRequest::Heartbeat : LinkRequest::SetCurrents,
-                 io.commanded);
+            send(io.link->keepAlive(), io.commanded);
         }
 
         // 4. Status polls (and explicit round trips).
         if (query_ticket != 0 || now - io.last_status_request >= options_.status_period) {
             if (query_ticket != 0)
                 io.handled_query = query_ticket;
-            if (protocol_ == WireProtocol::V1) {
+            if (replies == ReplyModel::PerRequest) {
                 const std::uint16_t seq = send(LinkRequest::StatusRequest, io.commanded);
                 if (query_ticket != 0)
                     io.query_sequence = seq;
             } else {
                 if (!io.armed)
-                    send(LinkRequest::Disarm, CoilCurrents_A{});  // zeros, again
+                    send(LinkRequest::Disarm, CoilCurrents_A{});  // zeros, again: no watchdog
+                if (query_ticket != 0 && replies == ReplyModel::StatusStream)
+                    io.query_any_status = true;  // its next streamed status answers
                 else if (query_ticket != 0)
-                    send(LinkRequest::SetCurrents, io.commanded);
-                if (query_ticket != 0)
-                    io.query_any_status = true;
+                    finishQuery(makeError(ErrorCategory::InvalidArgument,
+                                          "the main2 firmware never replies: no status to query"));
             }
             io.last_status_request = now;
         }
@@ -598,6 +662,7 @@ void AmplifierDriver::run() {
                     }
                     break;
                 case LinkEvent::Kind::Status: {
+                    io.last_status = now;
                     {
                         const std::lock_guard lock(mutex_);
                         status_.measured_A = e.measured_A;
@@ -644,7 +709,19 @@ void AmplifierDriver::run() {
         }
         publishErrors();
 
-        // 6. Silence.
+        // 6. Silence: a request unanswered (v1), or a status stream that stopped.
+        if (replies == ReplyModel::StatusStream && now - io.last_status > options_.status_timeout) {
+            io.last_status = now;  // once per timeout while it stays silent
+            const bool was_armed = io.armed;
+            wireSafeStop(bit(CoilFault::LinkLost),
+                         "no status from the firmware for " +
+                             std::to_string(options_.status_timeout.count()) +
+                             " ms (it sends one every 20 ms)" +
+                             (was_armed ? ": coils commanded to zero" : "") +
+                             "; check power and cable, then arm again");
+            if (io.query_any_status)
+                finishQuery(makeError(ErrorCategory::Timeout, "the status stream stopped"));
+        }
         if (io.first_unanswered && now - *io.first_unanswered > options_.reply_timeout) {
             io.first_unanswered.reset();
             const bool was_armed = io.armed;

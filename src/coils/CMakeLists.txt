@@ -20,6 +20,7 @@ microsteer_target_defaults(microsteer_coils_wire)
 # maths over core + Eigen (+ JSON for the calibration files), no devices; part of microsteer_coils.
 add_library(microsteer_coils_model STATIC
   ActuationModel.cpp
+  CalibrationFullScale.cpp
   CalibrationFit.cpp
   CameraToCoilFrame.cpp
   CurrentLimiter.cpp

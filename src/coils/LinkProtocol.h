@@ -15,6 +15,13 @@ namespace microsteer::coils {
 
 enum class LinkRequest { Hello, Arm, Disarm, SetCurrents, Heartbeat, StatusRequest };
 
+// How the amplifier tells the host what it does, which decides what "silent" means.
+enum class ReplyModel {
+    PerRequest,    // v1: every request is answered; an unanswered one for too long is a fault
+    StatusStream,  // main_new_arduino: a status every 20 ms on its own; a gap is a fault
+    None,          // main2: never a byte back, so nothing the coils do is confirmed
+};
+
 struct LinkEvent {
     enum class Kind { HelloReply, Ack, Nack, Status };
     Kind kind{Kind::Status};
@@ -38,8 +45,12 @@ class LinkProtocol {
     // sequence number used.
     virtual std::uint16_t encode(LinkRequest request, const CoilCurrents_A& currents_A,
                                  std::vector<std::uint8_t>& out) = 0;
-    // Whether `request` is answered by exactly one reply.
+    // Whether `request` is answered by exactly one reply (ReplyModel::PerRequest only).
     virtual bool expectsReply(LinkRequest request) const = 0;
+    virtual ReplyModel replyModel() const = 0;
+    // What keeps the armed amplifier fed between new commands: v1's HEARTBEAT, or the
+    // command itself again for firmware without a heartbeat.
+    virtual LinkRequest keepAlive() const = 0;
     virtual void decode(std::span<const std::uint8_t> bytes, std::vector<LinkEvent>& out) = 0;
     virtual std::uint64_t errors() const = 0;
     virtual std::string name() const = 0;

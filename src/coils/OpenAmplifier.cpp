@@ -43,10 +43,31 @@ Result<AmplifierSpec> AmplifierSpec::fromStrings(const std::string& device,
 std::uint32_t effectiveBaud(const AmplifierSpec& spec) {
     if (spec.baud != 0)
         return spec.baud;
-    return spec.protocol == WireProtocol::V1 ? kDefaultV1Baud : serialtransfer::kDefaultBaud;
+    switch (spec.protocol) {
+        case WireProtocol::V1:
+            return kDefaultV1Baud;
+        case WireProtocol::SerialTransfer:
+            return serialtransfer::kDefaultBaud;
+        case WireProtocol::SerialTransferMain2:
+            return serialtransfer::kMain2Baud;
+    }
+    return kDefaultV1Baud;
+}
+
+serialtransfer::Layout effectiveLayout(const AmplifierSpec& spec) {
+    if (spec.layout)
+        return *spec.layout;
+    return spec.protocol == WireProtocol::SerialTransferMain2 ? serialtransfer::Layout::main2()
+                                                              : serialtransfer::Layout::standard();
 }
 
 Result<std::unique_ptr<AmplifierDriver>> openAmplifierDriver(const AmplifierSpec& spec) {
+    if (isSerialTransfer(spec.protocol)) {
+        if (Result<void> fs =
+                serialtransfer::validateFullScale(spec.options.full_scale_A, "coils.full_scale_A");
+            !fs)
+            return fs.error();
+    }
     const std::uint32_t baud = effectiveBaud(spec);
     AmplifierDriver::TransportFactory factory;
     if (spec.device.starts_with("tty:")) {
@@ -76,8 +97,9 @@ Result<std::unique_ptr<AmplifierDriver>> openAmplifierDriver(const AmplifierSpec
             ErrorCategory::InvalidArgument,
             "bad coil device '" + spec.device + "': use tty:/dev/ttyACM0 or usb:VID:PID[:serial]");
     }
-    auto driver = std::make_unique<AmplifierDriver>(std::move(factory), spec.protocol, spec.layout,
-                                                    spec.options, spec.device.substr(4));
+    auto driver =
+        std::make_unique<AmplifierDriver>(std::move(factory), spec.protocol, effectiveLayout(spec),
+                                          spec.options, spec.device.substr(4));
     if (auto c = driver->waitConnected(spec.connect_timeout); !c.ok())
         return c.error();
     return driver;

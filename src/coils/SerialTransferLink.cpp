@@ -3,12 +3,18 @@
 namespace microsteer::coils {
 
 namespace {
-constexpr std::uint8_t kCommandPacketId = 0;
+constexpr std::uint8_t kCommandPacketId = 0;  // the firmware reads any id (it never checks)
 }
 
-bool SerialTransferLink::expectsReply(LinkRequest request) const {
-    return request == LinkRequest::SetCurrents || request == LinkRequest::Disarm ||
-           request == LinkRequest::StatusRequest || request == LinkRequest::Heartbeat;
+ReplyModel SerialTransferLink::replyModel() const {
+    return firmware_ == SerialTransferFirmware::MainNewArduino ? ReplyModel::StatusStream
+                                                               : ReplyModel::None;
+}
+
+std::string SerialTransferLink::name() const {
+    return firmware_ == SerialTransferFirmware::MainNewArduino
+               ? "SerialTransfer, main_new_arduino (" + layout_.describe() + ")"
+               : "SerialTransfer, main2 (" + layout_.describe() + ")";
 }
 
 std::uint16_t SerialTransferLink::encode(LinkRequest request, const CoilCurrents_A& currents_A,
@@ -24,11 +30,14 @@ std::uint16_t SerialTransferLink::encode(LinkRequest request, const CoilCurrents
         case LinkRequest::SetCurrents:
         case LinkRequest::Heartbeat:
         case LinkRequest::StatusRequest:
-            break;  // re-sending the command is its status poll
+            break;  // the command again: the firmware keeps the last one anyway
     }
-    serialtransfer::appendPacket(
-        out, kCommandPacketId,
-        serialtransfer::encodeCommandPayload(layout_, serialtransfer::valuesForCurrents(sent)));
+    const serialtransfer::FieldValues values =
+        firmware_ == SerialTransferFirmware::MainNewArduino
+            ? serialtransfer::dutiesForCurrents(sent, full_scale_A_)
+            : serialtransfer::pairDutiesForCurrents(sent, full_scale_A_);
+    serialtransfer::appendPacket(out, kCommandPacketId,
+                                 serialtransfer::encodeCommandPayload(layout_, values));
     return 0;
 }
 
@@ -37,13 +46,13 @@ void SerialTransferLink::decode(std::span<const std::uint8_t> bytes, std::vector
     decoder_.feed(bytes, packets_);
     for (const serialtransfer::Packet& p : packets_) {
         const auto measured = serialtransfer::decodeMeasured(p.payload);
-        if (!measured) {
-            ++bad_payloads_;
+        if (!measured || firmware_ == SerialTransferFirmware::Main2) {
+            ++bad_payloads_;  // main2 sends nothing: whatever arrives is not its
             continue;
         }
         LinkEvent e;
         e.kind = LinkEvent::Kind::Status;
-        e.measured_A = *measured;
+        e.measured_A = serialtransfer::hostChannelsFromFirmwareOrder(*measured);
         out.push_back(e);
     }
 }

@@ -117,15 +117,76 @@ std::string Layout::describe() const {
     return out;
 }
 
-FieldValues valuesForCurrents(const CoilCurrents_A& currents_A) {
-    FieldValues v{};
+Layout Layout::main2() {
+    return Layout{{Field::Bx, Field::By, Field::Bz, Field::Alpha, Field::Gamma, Field::Frequency,
+                   Field::Psi, Field::FAcoustic, Field::Gradient, Field::EqualField}};
+}
+
+Result<void> validateFullScale(const CoilCurrents_A& full_scale_A, const std::string& source) {
     for (std::size_t i = 0; i < kCoilCount; ++i) {
-        // Toward zero: float32(1.1) is 1.1000000238, above a 1.1 A limit.
-        const double a = std::isfinite(currents_A[i]) ? currents_A[i] : 0.0;
-        v[static_cast<std::size_t>(Field::Coil1) + i] =
-            static_cast<float>(quantiseTowardZero_A(CurrentEncoding::Float32, a));
+        const double a = full_scale_A[i];
+        if (!std::isfinite(a) || a <= 0.0) {
+            return makeError(ErrorCategory::InvalidArgument,
+                             source + ": the full-scale current of coil " + std::to_string(i) +
+                                 " is " + std::to_string(a) +
+                                 " A; it must be positive and finite (the current the coil "
+                                 "carries at duty 1, docs/coils.md \"Duty cycle\")");
+        }
+    }
+    return {};
+}
+
+namespace {
+
+// Toward zero onto float32, so a duty is never above the ratio the limiter approved.
+float dutyTowardZero(double current_A, double full_scale_A) {
+    const double ratio = std::isfinite(current_A) ? current_A / full_scale_A : 0.0;
+    // + 0.0f: a zero duty is +0, never -0 (bytes 00 00 00 80), as a host would send it.
+    return static_cast<float>(quantiseTowardZero_A(CurrentEncoding::Float32, ratio)) + 0.0f;
+}
+
+}  // namespace
+
+FieldValues dutiesForCurrents(const CoilCurrents_A& currents_A,
+                              const CoilCurrents_A& full_scale_A) {
+    FieldValues v{};
+    for (std::size_t k = 0; k < kCoilCount; ++k) {
+        const FirmwareCoil& coil = kFirmwareCoils[k];
+        v[static_cast<std::size_t>(Field::Coil1) + k] =
+            dutyTowardZero(coil.sign * currents_A[coil.channel], full_scale_A[coil.channel]);
     }
     return v;
+}
+
+FieldValues pairDutiesForCurrents(const CoilCurrents_A& currents_A,
+                                  const CoilCurrents_A& full_scale_A) {
+    // Each axis' pair duty: set2(Bx) and set4(-Bx) make +x with both host x channels positive.
+    const auto pair = [&](std::size_t plus, std::size_t minus) {
+        const double d =
+            0.5 * (currents_A[plus] / full_scale_A[plus] + currents_A[minus] / full_scale_A[minus]);
+        return static_cast<float>(
+                   quantiseTowardZero_A(CurrentEncoding::Float32, std::isfinite(d) ? d : 0.0)) +
+               0.0f;
+    };
+    FieldValues v{};
+    v[static_cast<std::size_t>(Field::Bx)] = pair(0, 1);
+    v[static_cast<std::size_t>(Field::By)] = pair(2, 3);
+    v[static_cast<std::size_t>(Field::Bz)] = pair(4, 5);
+    return v;
+}
+
+CoilCurrents_A hostChannelsFromFirmwareOrder(const CoilCurrents_A& firmware_order_A) {
+    CoilCurrents_A host{};
+    for (std::size_t k = 0; k < kCoilCount; ++k)
+        host[kFirmwareCoils[k].channel] = kFirmwareCoils[k].sign * firmware_order_A[k];
+    return host;
+}
+
+CoilCurrents_A firmwareOrderFromHostChannels(const CoilCurrents_A& host_A) {
+    CoilCurrents_A firmware{};
+    for (std::size_t k = 0; k < kCoilCount; ++k)
+        firmware[k] = kFirmwareCoils[k].sign * host_A[kFirmwareCoils[k].channel];
+    return firmware;
 }
 
 std::vector<std::uint8_t> encodeCommandPayload(const Layout& layout, const FieldValues& values) {

@@ -13,6 +13,8 @@ class V1Link final : public LinkProtocol {
     std::uint16_t encode(LinkRequest request, const CoilCurrents_A& currents_A,
                          std::vector<std::uint8_t>& out) override;
     bool expectsReply(LinkRequest) const override { return true; }
+    ReplyModel replyModel() const override { return ReplyModel::PerRequest; }
+    LinkRequest keepAlive() const override { return LinkRequest::Heartbeat; }
     void decode(std::span<const std::uint8_t> bytes, std::vector<LinkEvent>& out) override;
     std::uint64_t errors() const override { return decoder_.stats().errors() + bad_payloads_; }
     std::string name() const override { return "protocol v1"; }

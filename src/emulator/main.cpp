@@ -51,21 +51,26 @@ struct Options {
 };
 
 [[noreturn]] void usage(const char* why) {
-    std::fprintf(stderr,
-                 "microsteer-amp-emulator: %s\n"
-                 "usage: microsteer-amp-emulator [--protocol v1|serialtransfer] [--layout LIST]\n"
-                 "  [--max-current A] [--slew A_PER_S] [--noise A] [--seed N]\n"
-                 "  [--hello-max-current-mA N] report N mA per coil in HELLO (any int32: a\n"
-                 "                        faulty firmware; the limit applied stays --max-current)\n"
-                 "  [--drop-every N]      ignore every N-th valid frame\n"
-                 "  [--corrupt-rate P]    flip one bit of each byte sent with probability P\n"
-                 "  [--stall-after S]     stop reading, answering and ticking after S seconds\n"
-                 "  [--overcurrent-at S]  report an overcurrent on coil 1 at S seconds\n"
-                 "  [--open-coil-at S]    coil 1 measures 0 A from S seconds on\n"
-                 "  [--disconnect-after S] close the pseudo-terminal after S seconds and exit\n"
-                 "  [--fault-clock start|arm] the S above count from the start (default) or\n"
-                 "                        from the host's first ARM\n",
-                 why);
+    std::fprintf(
+        stderr,
+        "microsteer-amp-emulator: %s\n"
+        "usage: microsteer-amp-emulator [--protocol v1|serialtransfer|serialtransfer-main2]\n"
+        "  (serialtransfer: the lab's main_new_arduino firmware, 17 floats, duty cycles,\n"
+        "  a status every 20 ms; serialtransfer-main2: its older main2, 10 floats, field\n"
+        "  slots, never a reply)\n"
+        "  [--full-scale-A A]    SerialTransfer: each coil's current at duty 1 (5)\n"
+        "  [--max-current A] [--slew A_PER_S] [--noise A] [--seed N]\n"
+        "  [--hello-max-current-mA N] report N mA per coil in HELLO (any int32: a\n"
+        "                        faulty firmware; the limit applied stays --max-current)\n"
+        "  [--drop-every N]      ignore every N-th valid frame\n"
+        "  [--corrupt-rate P]    flip one bit of each byte sent with probability P\n"
+        "  [--stall-after S]     stop reading, answering and ticking after S seconds\n"
+        "  [--overcurrent-at S]  report an overcurrent on coil 1 at S seconds\n"
+        "  [--open-coil-at S]    coil 1 measures 0 A from S seconds on\n"
+        "  [--disconnect-after S] close the pseudo-terminal after S seconds and exit\n"
+        "  [--fault-clock start|arm] the S above count from the start (default) or\n"
+        "                        from the host's first ARM\n",
+        why);
     std::exit(2);
 }
 
@@ -108,15 +113,18 @@ Options parse(int argc, char** argv) {
                 o.config.protocol = amplifier::AmplifierProtocol::V1;
             } else if (std::string_view(v) == "serialtransfer") {
                 o.config.protocol = amplifier::AmplifierProtocol::SerialTransfer;
-                o.config.firmware_name = "serialtransfer-emu";
+                o.config.firmware_name = "main_new_arduino";
+            } else if (std::string_view(v) == "serialtransfer-main2") {
+                o.config.protocol = amplifier::AmplifierProtocol::SerialTransferMain2;
+                o.config.firmware_name = "main2";
             } else {
-                usage("--protocol is v1 or serialtransfer");
+                usage("--protocol is v1, serialtransfer or serialtransfer-main2");
             }
-        } else if (a == "--layout") {
-            auto l = coils::serialtransfer::Layout::parse(v);
-            if (!l.ok())
-                usage(l.error().message.c_str());
-            o.config.layout = *l;
+        } else if (a == "--full-scale-A") {
+            const double fs = number("--full-scale-A", v);
+            if (!(fs > 0.0))
+                usage("--full-scale-A must be above 0");
+            o.config.full_scale_A.fill(fs);
         } else if (a == "--max-current") {
             o.config.max_current_A.fill(number("--max-current", v));
         } else if (a == "--hello-max-current-mA") {
@@ -222,12 +230,20 @@ int main(int argc, char** argv) {
     auto now = [&] {
         return std::chrono::duration_cast<Micros>(std::chrono::steady_clock::now() - start);
     };
-    logLine(now(), std::string("ready: ") +
-                       (opt.config.protocol == amplifier::AmplifierProtocol::V1
-                            ? "protocol v1, watchdog 200 ms"
-                            : "SerialTransfer profile (" + opt.config.layout.describe() +
-                                  "), no watchdog") +
-                       " on " + name.data());
+    const auto describeProtocol = [&]() -> std::string {
+        switch (opt.config.protocol) {
+            case amplifier::AmplifierProtocol::V1:
+                return "protocol v1, watchdog 200 ms";
+            case amplifier::AmplifierProtocol::SerialTransfer:
+                return "SerialTransfer, the main_new_arduino firmware (17 floats, duty cycles, "
+                       "a status every 20 ms), no watchdog";
+            case amplifier::AmplifierProtocol::SerialTransferMain2:
+                return "SerialTransfer, the main2 firmware (10 floats, field slots, no replies), "
+                       "no watchdog";
+        }
+        return "?";
+    };
+    logLine(now(), "ready: " + describeProtocol() + " on " + name.data());
 
     bool stalled = false;
     std::uint64_t dropped_out = 0;

@@ -8,6 +8,7 @@
 #include "PrimedFrameSource.h"
 #include "WorldMirroringCoils.h"
 #include "microsteer/camera/OpenCameraSource.h"
+#include "microsteer/coils/CalibrationFullScale.h"
 #include "microsteer/coils/OpenAmplifier.h"
 #include "microsteer/pipeline/SettingsRanges.h"
 #include "microsteer/record/ReplaySource.h"
@@ -150,6 +151,16 @@ Result<Devices> openDevices(const PipelineSettings& settings, const DeviceOpenOb
         // The driver checks every command against the configured limit too (narrowed by the
         // amplifier's HELLO); the loop's limiter gets the same effective limit from it.
         spec.value().options.max_current_A = settings.coils.limits.max_abs_A;
+        // SerialTransfer firmware takes duty cycles: the calibration's full scale, else the
+        // setting's.
+        spec.value().options.full_scale_A = settings.coils.full_scale_A;
+        if (!settings.coils.calibration_file.empty()) {
+            auto fs = coils::fullScaleFromCalibrationFile(settings.coils.calibration_file);
+            if (!fs)
+                return fs.error();
+            if (*fs)
+                spec.value().options.full_scale_A = **fs;
+        }
         // The amplifier's I/O thread puts emergency stops on the wire: one above the loop.
         spec.value().options.io_thread_priority =
             settings.loop.realtime_priority ? settings.loop.loop_priority + 1 : 0;

@@ -167,8 +167,10 @@ Result<void> checkControlAndDevices(const PipelineSettings& s) {
         return invalid("source.genicam_roi_px: width and height must be at least 1 px");
     if (Result<void> source = checkSourceSpec(s.source.spec); !source)
         return invalid("source.spec: " + source.error().message);
-    if (s.coils.protocol != "v1" && s.coils.protocol != "serialtransfer")
-        return invalid("coils.protocol is '" + s.coils.protocol + "'; use v1 or serialtransfer");
+    if (s.coils.protocol != "v1" && s.coils.protocol != "serialtransfer" &&
+        s.coils.protocol != "serialtransfer-main2")
+        return invalid("coils.protocol is '" + s.coils.protocol +
+                       "'; use v1, serialtransfer or serialtransfer-main2");
     if (s.coils.spec != "sim") {
         Result<coils::AmplifierSpec> coils = coils::AmplifierSpec::fromStrings(
             s.coils.spec, s.coils.protocol, static_cast<std::uint32_t>(s.coils.baud));

@@ -2,7 +2,9 @@
 // wire, safe stop from another thread, unplug, destructor, heartbeat.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <chrono>
+#include <cmath>
 #include <mutex>
 #include <random>
 #include <thread>
@@ -22,6 +24,7 @@ struct Peer {
     std::mutex mutex;
     amplifier::AmplifierCore amp;
     std::chrono::steady_clock::time_point start{std::chrono::steady_clock::now()};
+    std::atomic<bool> mute{false};  // the board went silent (its replies are dropped)
     explicit Peer(amplifier::AmplifierConfig c) : amp(std::move(c)) {}
     std::chrono::microseconds now() const {
         return std::chrono::duration_cast<std::chrono::microseconds>(
@@ -36,7 +39,8 @@ struct Peer {
                 amp.tick(now());
                 out = amp.takeOutput();
             }
-            l.feed(out);
+            if (!mute.load())
+                l.feed(out);
         });
     }
     bool armed() {
@@ -54,7 +58,10 @@ struct Rig {
     explicit Rig(WireProtocol protocol, AmplifierDriverOptions options = {}) {
         amplifier::AmplifierConfig c;
         c.protocol = protocol == WireProtocol::V1 ? amplifier::AmplifierProtocol::V1
-                                                  : amplifier::AmplifierProtocol::SerialTransfer;
+                     : protocol == WireProtocol::SerialTransfer
+                         ? amplifier::AmplifierProtocol::SerialTransfer
+                         : amplifier::AmplifierProtocol::SerialTransferMain2;
+        c.full_scale_A = options.full_scale_A;
         c.noise_sigma_A = 0.0;
         c.slew_A_per_s = 1e6;
         peer = std::make_unique<Peer>(c);
@@ -64,7 +71,10 @@ struct Rig {
             [l]() -> Result<std::unique_ptr<ByteTransport>> {
                 return std::unique_ptr<ByteTransport>(std::make_unique<InMemoryTransport>(l));
             },
-            protocol, serialtransfer::Layout::standard(), options, "in-memory");
+            protocol,
+            protocol == WireProtocol::SerialTransferMain2 ? serialtransfer::Layout::main2()
+                                                          : serialtransfer::Layout::standard(),
+            options, "in-memory");
     }
 };
 
@@ -265,12 +275,95 @@ TEST(AmplifierDriverInMemory, SerialTransferStopSendsAZeroCommand) {
     ASSERT_TRUE(rig.driver->apply({1.5, 0, 0, 0, 0, 0}).ok());
     ASSERT_TRUE(eventually(2s, [&] {
         const std::lock_guard lock(rig.peer->mutex);
-        return rig.peer->amp.output_A()[0] == 1.5;
+        return std::abs(rig.peer->amp.output_A()[0] - 1.5) <= 5.0 / 255;  // one PWM step
     }));
     rig.driver->safeStop();
     EXPECT_TRUE(eventually(2s, [&] {
         const std::lock_guard lock(rig.peer->mutex);
         return rig.peer->amp.output_A()[0] == 0.0;
+    }));
+}
+
+// The host's currents reach the lab firmware's coils as duty cycles, in its coil order and with
+// its signs: what its set1..set6 do with them is what the coils carry.
+TEST(AmplifierDriverInMemory, SerialTransferDrivesTheFirmwaresCoilsByDutyCycle) {
+    AmplifierDriverOptions o;
+    o.full_scale_A.fill(2.0);
+    Rig rig(WireProtocol::SerialTransfer, o);
+    ASSERT_TRUE(rig.driver->waitConnected(5s).ok());
+    EXPECT_DOUBLE_EQ(rig.driver->limits_A()[0], 2.0);  // never above the full scale
+    ASSERT_TRUE(rig.driver->arm().ok());
+    const CoilCurrents_A wanted{0.5, -1.0, 1.5, 0.0, 0.25, -2.0};
+    ASSERT_TRUE(rig.driver->apply(wanted).ok());
+    ASSERT_TRUE(eventually(2s, [&] {
+        const std::lock_guard lock(rig.peer->mutex);
+        return rig.peer->amp.labFirmware()->coils()[0].duty != 0.0f;
+    }));
+    const std::lock_guard lock(rig.peer->mutex);
+    const auto& coils = rig.peer->amp.labFirmware()->coils();
+    // coil1 +Y = +i(+y)/2, coil2 +X = +i(+x)/2, coil3 -Y = -i(-y)/2, coil4 -X = -i(-x)/2,
+    // coil5 +Z = +i(+z)/2, coil6 -Z = -i(-z)/2.
+    const std::array<float, 6> duty{0.75f, 0.25f, 0.0f, 0.5f, 0.125f, 1.0f};
+    for (std::size_t k = 0; k < 6; ++k)
+        EXPECT_FLOAT_EQ(coils[k].duty, duty[k]) << "coil" << k + 1;
+    EXPECT_EQ(coils[0].pwm, 191);  // trunc(0.75 * 255)
+    EXPECT_EQ(coils[5].pwm, 255);
+    for (std::size_t i = 0; i < kCoilCount; ++i)  // within one PWM step of full scale
+        EXPECT_NEAR(rig.peer->amp.output_A()[i], wanted[i], 2.0 / 255 + 1e-9) << i;
+}
+
+// main_new_arduino's currents come every 20 ms whatever the host sends: status, never an
+// answer. When they stop for status_timeout, that is a fault that zeroes.
+TEST(AmplifierDriverInMemory, SerialTransferStatusStreamThatStopsIsAFaultThatZeroes) {
+    Rig rig(WireProtocol::SerialTransfer);
+    ASSERT_TRUE(rig.driver->waitConnected(5s).ok());
+    ASSERT_TRUE(rig.driver->arm().ok());
+    ASSERT_TRUE(rig.driver->apply({1.0, 1.0, 0, 0, 0, 0}).ok());
+    ASSERT_TRUE(rig.driver->queryStatus(2s).ok());  // its next streamed status
+    std::this_thread::sleep_for(100ms);
+    EXPECT_TRUE(rig.driver->status().armed) << rig.driver->status().message;
+    rig.peer->mute.store(true);
+    ASSERT_TRUE(eventually(5s, [&] { return !rig.driver->status().armed; }));
+    const CoilStatus s = rig.driver->status();
+    EXPECT_NE(s.fault_flags & static_cast<std::uint32_t>(CoilFault::LinkLost), 0u);
+    EXPECT_NE(s.message.find("no status from the firmware"), std::string::npos) << s.message;
+    EXPECT_TRUE(eventually(2s, [&] {
+        const std::lock_guard lock(rig.peer->mutex);
+        return rig.peer->amp.output_A()[0] == 0.0;
+    }));
+}
+
+// main2 never replies: the link connects on an open port, says nothing is confirmed, and
+// drives the pairs through the field slots.
+TEST(AmplifierDriverInMemory, Main2IsUnconfirmedAndDrivesPairsThroughTheFieldSlots) {
+    AmplifierDriverOptions o;
+    o.full_scale_A.fill(2.0);
+    Rig rig(WireProtocol::SerialTransferMain2, o);
+    ASSERT_TRUE(rig.driver->waitConnected(5s).ok());
+    EXPECT_NE(rig.driver->status().message.find("nothing the coils do is confirmed"),
+              std::string::npos)
+        << rig.driver->status().message;
+    EXPECT_NE(rig.driver->describe().find("unconfirmed"), std::string::npos);
+    EXPECT_FALSE(rig.driver->queryStatus(1s).ok());
+    ASSERT_TRUE(rig.driver->arm().ok());
+    ASSERT_TRUE(rig.driver->apply({1.0, 1.0, -0.5, -0.5, 0.0, 0.0}).ok());
+    ASSERT_TRUE(eventually(2s, [&] {
+        const std::lock_guard lock(rig.peer->mutex);
+        return rig.peer->amp.labFirmware()->coils()[1].duty != 0.0f;
+    }));
+    {
+        const std::lock_guard lock(rig.peer->mutex);
+        EXPECT_TRUE(rig.peer->amp.takeOutput().empty());  // not a byte back
+        const auto& coils = rig.peer->amp.labFirmware()->coils();
+        EXPECT_FLOAT_EQ(coils[1].duty, 0.5f);    // set2(Bx)
+        EXPECT_FLOAT_EQ(coils[3].duty, -0.5f);   // set4(-Bx)
+        EXPECT_FLOAT_EQ(coils[0].duty, -0.25f);  // set1(By)
+        EXPECT_FLOAT_EQ(coils[2].duty, 0.25f);   // set3(-By)
+    }
+    rig.driver->safeStop();
+    EXPECT_TRUE(eventually(2s, [&] {
+        const std::lock_guard lock(rig.peer->mutex);
+        return rig.peer->amp.output_A()[0] == 0.0 && rig.peer->amp.output_A()[2] == 0.0;
     }));
 }
 

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <random>
 #include <vector>
 
@@ -19,16 +21,29 @@ const Bytes kGoldenStuffed{0x7E, 0x05, 0x01, 0x06, 0x01, 0x02, 0x02, 0x01, 0x00,
 
 // The default 17-float command with coil1..6 = {1, -2, 0.5, 0, 0, 0.25} A, everything else 0;
 // no 0x7E in the payload so the overhead byte is FF; CRC 0xF1.
+// main_new_arduino, currents {1, -2, 0.5, 0, 0, 0.25} A on host channels (+x, -x, +y, -y, +z,
+// -z) at a full scale of 4 A: the firmware's coil1 (+Y) = +0.5/4, coil2 (+X) = +1/4, coil3 (-Y)
+// = -0/4, coil4 (-X) = -(-2)/4, coil5 (+Z) = 0, coil6 (-Z) = -0.25/4. Worked out with Python
+// struct.pack('<f') and a bitwise CRC-8 (poly 0x9B), not with the encoder.
 Bytes goldenCommand() {
     Bytes b{0x7E, 0x00, 0xFF, 0x44};
-    b.insert(b.end(), 44, 0x00);  // 11 zero floats
-    const Bytes coils{0x00, 0x00, 0x80, 0x3F, 0x00, 0x00, 0x00, 0xC0, 0x00, 0x00, 0x00, 0x3F,
-                      0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x80, 0x3E};
+    b.insert(b.end(), 44, 0x00);  // 11 zero floats: amplitude .. f_acoustic
+    const Bytes coils{0x00, 0x00, 0x00, 0x3E, 0x00, 0x00, 0x80, 0x3E, 0x00, 0x00, 0x00, 0x00,
+                      0x00, 0x00, 0x00, 0x3F, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x80, 0xBD};
     b.insert(b.end(), coils.begin(), coils.end());
-    b.push_back(0xF1);
+    b.push_back(0x4D);
     b.push_back(0x81);
     return b;
 }
+
+// main2, currents {1, 1, 0.5, 0.5, -0.25, -0.25} A at 4 A: Bx = 0.25, By = 0.125, Bz = -0.0625
+// and seven zero floats (alpha .. equal_field), 40 bytes. Python as above.
+const Bytes kGoldenMain2{0x7E, 0x00, 0xFF, 0x28, 0x00, 0x00, 0x80, 0x3E, 0x00, 0x00, 0x00, 0x3E,
+                         0x00, 0x00, 0x80, 0xBD, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00,
+                         0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00,
+                         0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0xFC, 0x81};
+
+const microsteer::CoilCurrents_A kFourAmps{4.0, 4.0, 4.0, 4.0, 4.0, 4.0};
 
 TEST(SerialTransfer, StuffsStartBytesLikeTheLibrary) {
     EXPECT_EQ(encodePacket(5, kPayloadWithStarts), kGoldenStuffed);
@@ -44,10 +59,36 @@ TEST(SerialTransfer, UnstuffsTheGoldenPacket) {
 }
 
 TEST(SerialTransfer, DefaultLayoutCommandMatchesTheGoldenBytes) {
-    const auto values = valuesForCurrents({1.0, -2.0, 0.5, 0.0, 0.0, 0.25});
+    const auto values = dutiesForCurrents({1.0, -2.0, 0.5, 0.0, 0.0, 0.25}, kFourAmps);
     const Bytes payload = encodeCommandPayload(Layout::standard(), values);
     EXPECT_EQ(payload.size(), 68u);
     EXPECT_EQ(encodePacket(0, payload), goldenCommand());
+}
+
+TEST(SerialTransfer, Main2CommandMatchesTheGoldenBytes) {
+    const auto values = pairDutiesForCurrents({1.0, 1.0, 0.5, 0.5, -0.25, -0.25}, kFourAmps);
+    const Bytes payload = encodeCommandPayload(Layout::main2(), values);
+    EXPECT_EQ(payload.size(), 40u);
+    EXPECT_EQ(encodePacket(0, payload), kGoldenMain2);
+}
+
+TEST(SerialTransfer, MeasuredCurrentsComeBackInHostChannels) {
+    // The firmware reports coil1..coil6 (+Y, +X, -Y, -X, +Z, -Z), signed by its duty.
+    const microsteer::CoilCurrents_A host = hostChannelsFromFirmwareOrder({0.5, 1.0, -0.5, 2.0, 0.25, -0.25});
+    EXPECT_EQ(host, (microsteer::CoilCurrents_A{1.0, -2.0, 0.5, 0.5, 0.25, 0.25}));
+    EXPECT_EQ(firmwareOrderFromHostChannels(host),
+              (microsteer::CoilCurrents_A{0.5, 1.0, -0.5, 2.0, 0.25, -0.25}));
+}
+
+TEST(SerialTransfer, AFullScaleMustBePositiveAndFinite) {
+    EXPECT_TRUE(validateFullScale(kFourAmps, "test").ok());
+    const auto zero = validateFullScale({4.0, 4.0, 0.0, 4.0, 4.0, 4.0}, "coils.full_scale_A");
+    ASSERT_FALSE(zero.ok());
+    EXPECT_NE(zero.error().message.find("coils.full_scale_A"), std::string::npos);
+    EXPECT_NE(zero.error().message.find("coil 2"), std::string::npos);
+    EXPECT_FALSE(validateFullScale({4.0, 4.0, 4.0, 4.0, 4.0, -1.0}, "x").ok());
+    EXPECT_FALSE(validateFullScale({4.0, 4.0, 4.0, 4.0, 4.0, std::nan("")}, "x").ok());
+    EXPECT_FALSE(validateFullScale({4.0, 4.0, 4.0, 4.0, 4.0, INFINITY}, "x").ok());
 }
 
 TEST(SerialTransfer, LayoutParsesAndRefusesUnknownNames) {
@@ -57,6 +98,8 @@ TEST(SerialTransfer, LayoutParsesAndRefusesUnknownNames) {
     EXPECT_EQ(l->fields[2], Field::Zero);
     EXPECT_FALSE(Layout::parse("coil1,coil7").ok());
     EXPECT_EQ(Layout::standard().fields.size(), 17u);
+    EXPECT_EQ(Layout::main2().describe(),
+              "bx,by,bz,alpha,gamma,f,psi,f_acoustic,gradient,equal_field");
 }
 
 TEST(SerialTransfer, MeasuredCurrentsRoundTrip) {

@@ -55,20 +55,23 @@ CoilCurrents_A v1RoundTrip(const CoilCurrents_A& currents_A, std::int32_t (*toWi
     return wire_A;
 }
 
+const CoilCurrents_A kUnitFullScale{1.0, 1.0, 1.0, 1.0, 1.0, 1.0};
+
 CoilCurrents_A serialTransferRoundTrip(const CoilCurrents_A& currents_A) {
     const auto layout = serialtransfer::Layout::standard();
-    const auto bytes =
-        serialtransfer::encodePacket(0, serialtransfer::encodeCommandPayload(
-                                            layout, serialtransfer::valuesForCurrents(currents_A)));
+    const auto bytes = serialtransfer::encodePacket(
+        0, serialtransfer::encodeCommandPayload(
+               layout, serialtransfer::dutiesForCurrents(currents_A, kUnitFullScale)));
     serialtransfer::Decoder decoder;
     std::vector<serialtransfer::Packet> packets;
     decoder.feed(bytes, packets);
     EXPECT_EQ(packets.size(), 1u);
     const auto values = serialtransfer::decodeCommandPayload(layout, packets.at(0).payload);
-    CoilCurrents_A wire_A{};
+    // Duties in the firmware's coil order; at a full scale of 1 A a duty is the current.
+    CoilCurrents_A slots{};
     for (std::size_t k = 0; k < kCoilCount; ++k)
-        wire_A[k] = values.value()[static_cast<std::size_t>(serialtransfer::Field::Coil1) + k];
-    return wire_A;
+        slots[k] = values.value()[static_cast<std::size_t>(serialtransfer::Field::Coil1) + k];
+    return serialtransfer::hostChannelsFromFirmwareOrder(slots);
 }
 
 // Log-uniform between lo and hi: limits from 1 mA (off the grid, e.g. 1.5 mA) up to the cap.
@@ -243,11 +246,15 @@ TEST(WireLimitProperty, OneAndAHalfMilliampereLimitSendsOneMilliampere) {
 
 TEST(WireLimitProperty, Float32OfALimitIsNeverAboveIt) {
     EXPECT_GT(static_cast<double>(static_cast<float>(1.1)), 1.1);  // the trap
-    const auto v = serialtransfer::valuesForCurrents({1.1, -1.1, 0.0, 0.0, 0.0, 0.0});
-    const auto coil1 = static_cast<std::size_t>(serialtransfer::Field::Coil1);
-    EXPECT_LE(static_cast<double>(v[coil1]), 1.1);
-    EXPECT_GE(static_cast<double>(v[coil1 + 1]), -1.1);
-    EXPECT_EQ(v[coil1], std::nextafter(static_cast<float>(1.1), 0.0f));
+    // +x 1.1 A is the firmware's coil2 (+X); -x -1.1 A its coil4 (-X) with the sign turned.
+    const auto v =
+        serialtransfer::dutiesForCurrents({1.1, -1.1, 0.0, 0.0, 0.0, 0.0}, kUnitFullScale);
+    const auto coil2 = static_cast<std::size_t>(serialtransfer::Field::Coil2);
+    const auto coil4 = static_cast<std::size_t>(serialtransfer::Field::Coil4);
+    EXPECT_LE(static_cast<double>(v[coil2]), 1.1);
+    EXPECT_LE(static_cast<double>(v[coil4]), 1.1);
+    EXPECT_EQ(v[coil2], std::nextafter(static_cast<float>(1.1), 0.0f));
+    EXPECT_EQ(v[coil4], std::nextafter(static_cast<float>(1.1), 0.0f));
 }
 
 }  // namespace

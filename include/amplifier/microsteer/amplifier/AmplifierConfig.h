@@ -13,11 +13,12 @@
 
 namespace microsteer::amplifier {
 
-enum class AmplifierProtocol { V1, SerialTransfer };
+// SerialTransfer: the lab's main_new_arduino firmware; SerialTransferMain2: its older main2
+// (LabFirmware.h ports both).
+enum class AmplifierProtocol { V1, SerialTransfer, SerialTransferMain2 };
 
 struct AmplifierConfig {
     AmplifierProtocol protocol{AmplifierProtocol::V1};
-    coils::serialtransfer::Layout layout{coils::serialtransfer::Layout::standard()};
     std::string firmware_name{"microsteer-emu"};
     std::uint8_t version_major{1};
     std::uint8_t version_minor{0};
@@ -29,6 +30,11 @@ struct AmplifierConfig {
     // in whole milliamperes, toward zero (a 1.5 mA amplifier reports 1 mA, never 2).
     std::optional<std::int32_t> hello_max_current_mA;
     double slew_A_per_s{100.0};
+    // SerialTransfer firmware: the current each coil (host channel order) carries at duty 1,
+    // the H-bridge fully on. The host's coils.full_scale_A should say the same.
+    CoilCurrents_A full_scale_A{5.0, 5.0, 5.0, 5.0, 5.0, 5.0};
+    // main_new_arduino's status period (its `millis() - lastSend >= 20`, line 767).
+    std::chrono::microseconds status_period{std::chrono::milliseconds(20)};
     // v1 only: the SerialTransfer firmware has no watchdog, and neither does its emulation.
     std::chrono::microseconds watchdog{std::chrono::milliseconds(200)};
     double noise_sigma_A{0.002};

@@ -8,8 +8,11 @@
 // slew limit; DISARM zeroes every coil at once; STATUS_REQUEST -> STATUS; any other type ->
 // NACK. Every valid frame feeds the watchdog: armed and no valid frame for `watchdog` -> every
 // coil zeroed, disarmed, WatchdogExpired latched.
-// SerialTransfer behaviour: each command packet sets the six coil currents (if within limits)
-// and is answered with six measured currents; no arming, no watchdog.
+// SerialTransfer behaviour: the lab's firmware as LabFirmware ports it. Each good packet
+// replaces its action[] slots; every tick runs its loop(), whose coil duties (PWM, 1/255 steps)
+// times full_scale_A are the coil setpoints; no limits, no arming, no watchdog.
+// main_new_arduino streams six ACS712 readings every 20 ms whatever the host does; main2 never
+// sends a byte.
 
 #include <chrono>
 #include <cstdint>
@@ -20,6 +23,7 @@
 
 #include "microsteer/amplifier/AmplifierConfig.h"
 #include "microsteer/amplifier/AmplifierEvent.h"
+#include "microsteer/amplifier/LabFirmware.h"
 #include "microsteer/coils/ProtocolV1.h"
 #include "microsteer/coils/SerialTransferProtocol.h"
 
@@ -41,6 +45,8 @@ class AmplifierCore {
     CoilCurrents_A measured_A();
     std::uint32_t faultFlags() const { return faults_; }
     std::uint64_t rxErrors() const;
+    // The SerialTransfer firmware's state (nullptr for protocol v1): its slots and coil drives.
+    const LabFirmware* labFirmware() const { return lab_firmware_ ? &*lab_firmware_ : nullptr; }
 
     // Fault injection (the emulator's flags).
     void injectOvercurrentAt(Micros at, std::size_t channel);
@@ -50,6 +56,7 @@ class AmplifierCore {
   private:
     void handleV1(const coils::v1::Frame& frame, Micros now);
     void handleSerialTransfer(const coils::serialtransfer::Packet& packet, Micros now);
+    void runLabFirmware(Micros now);
     void reply(std::uint16_t seq, coils::v1::MessageType type, std::span<const std::uint8_t> p);
     void ack(const coils::v1::Frame& f);
     void nack(const coils::v1::Frame& f, coils::v1::NackReason reason);
@@ -61,6 +68,8 @@ class AmplifierCore {
     AmplifierConfig config_;
     coils::v1::Decoder v1_decoder_;
     coils::serialtransfer::Decoder st_decoder_;
+    std::optional<LabFirmware> lab_firmware_;
+    std::optional<Micros> last_status_sent_;
     std::vector<std::uint8_t> output_;
     std::vector<AmplifierEvent> events_;
     std::mt19937_64 rng_;

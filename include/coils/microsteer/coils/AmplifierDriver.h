@@ -36,9 +36,13 @@
 
 namespace microsteer::coils {
 
-enum class WireProtocol { V1, SerialTransfer };
+// V1: microsteer's own. SerialTransfer: the lab's main_new_arduino firmware (duty cycles,
+// status streamed every 20 ms). SerialTransferMain2: its older main2 firmware (field-level
+// slots, no replies: nothing is confirmed). docs/protocol.md.
+enum class WireProtocol { V1, SerialTransfer, SerialTransferMain2 };
 const char* toString(WireProtocol protocol);
-// "v1" or "serialtransfer".
+bool isSerialTransfer(WireProtocol protocol);
+// "v1", "serialtransfer" or "serialtransfer-main2".
 Result<WireProtocol> parseWireProtocol(std::string_view text);
 
 struct AmplifierDriverOptions {
@@ -54,6 +58,17 @@ struct AmplifierDriverOptions {
     std::chrono::milliseconds command_lifetime{500};
     std::chrono::milliseconds status_period{20};
     std::chrono::milliseconds reply_timeout{300};
+    // main_new_arduino streams a status every 20 ms; none for this long is a fault that zeroes
+    // (LinkLost), armed or not. Fifteen of its periods: a busy USB host or a slow loop of the
+    // firmware (its rolling-field maths) does not trip it, a dead or unplugged board does.
+    std::chrono::milliseconds status_timeout{300};
+    // SerialTransfer profiles: per host channel (+x, -x, +y, -y, +z, -z), the current the coil
+    // carries at duty 1, so duty = current / full scale. The effective limit never exceeds it
+    // (the firmware clips a duty above 1 coil by coil, which would turn the field). 5 A: the
+    // cap, the safe guess (a real full scale below it only makes the field weaker).
+    CoilCurrents_A full_scale_A{CurrentLimits::kMaxAbsCap_A, CurrentLimits::kMaxAbsCap_A,
+                                CurrentLimits::kMaxAbsCap_A, CurrentLimits::kMaxAbsCap_A,
+                                CurrentLimits::kMaxAbsCap_A, CurrentLimits::kMaxAbsCap_A};
     std::chrono::milliseconds handshake_timeout{2000};
     std::chrono::milliseconds arm_timeout{1000};
     std::chrono::milliseconds write_timeout{100};
@@ -84,9 +99,11 @@ class AmplifierDriver final : public CoilDriver {
     // The effective limits and the protocol's current encoding (int32 mA or float32 A).
     AcceptedCurrents acceptedCurrents() const override;
 
-    // Blocks until the handshake (or, for SerialTransfer, the first reply) succeeded or failed.
+    // Blocks until the handshake (main_new_arduino: its first status; main2: the port opened)
+    // succeeded or failed.
     Result<void> waitConnected(std::chrono::milliseconds timeout);
-    // One STATUS round trip (request -> reply), for tests, benchmarks and diagnostics.
+    // One STATUS round trip (request -> reply; main_new_arduino: its next streamed status;
+    // main2: an error, it never replies), for tests, benchmarks and diagnostics.
     Result<CoilStatus> queryStatus(std::chrono::milliseconds timeout);
     // The effective per-coil limits: min(configured, the amplifier's HELLO), toward zero onto
     // the wire's grid. A HELLO that makes no sense (<= 0, absurd) refuses the connection.

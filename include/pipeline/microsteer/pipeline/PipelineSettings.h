@@ -30,12 +30,15 @@ struct SourceSettings {
 struct CoilSettings {
     // "sim" | "tty:/dev/ttyACM0" | "usb:VID:PID[:serial]"
     std::string spec{"sim"};
-    std::string protocol{"v1"};    // "v1" | "serialtransfer"
-    int baud{0};                   // 0: the protocol's default (v1 115200, serialtransfer 500000)
+    std::string protocol{"v1"};  // "v1" | "serialtransfer" | "serialtransfer-main2"
+    int baud{0};  // 0: the protocol's default (v1 115200, serialtransfer 500000, main2 115200)
     std::string calibration_file;  // empty: ideal Helmholtz pairs
     coils::CurrentLimits limits{};
     double camera_rotation_deg{0.0};  // image axes -> coil axes
     bool camera_mirror{false};
+    // SerialTransfer firmware: per coil, the current at duty 1 (the calibration file's
+    // "full_scale_A" wins when it has one; docs/coils.md, "Duty cycle").
+    CoilCurrents_A full_scale_A{5.0, 5.0, 5.0, 5.0, 5.0, 5.0};
 };
 
 // Where the detector settings come from (see pipeline/StartupTracking.h).

@@ -183,6 +183,8 @@ void coilFields(V& v, S& s) {
     v("max_slew_A_per_s", s.limits.max_slew_A_per_s, SettingRange{0.01, 100000.0, "A/s"});
     v("camera_rotation_deg", s.camera_rotation_deg, SettingRange{-360.0, 360.0, "deg"});
     v("camera_mirror", s.camera_mirror);
+    // SerialTransfer's duty full scale; positive and finite (the calibration's wins).
+    v("full_scale_A", s.full_scale_A, SettingRange{0.001, 1000.0, "A"});
 }
 
 template <class V, class S>
