@@ -13,11 +13,17 @@ void addDeviceOptions(ArgParser& parser) {
                 "stem)",
                 "sim")
         .option("coils", "SPEC", "coil driver: sim | tty:PATH | usb:VID:PID[:SERIAL]", "sim")
-        .option("protocol", "NAME", "amplifier protocol for tty/usb: v1 | serialtransfer", "v1")
-        .option(
-            "baud", "N",
-            "serial baud rate for tty coils (0: the protocol's, v1 115200, serialtransfer 500000)",
-            "0")
+        .option("protocol", "NAME",
+                "amplifier protocol for tty/usb: v1 | serialtransfer (the lab's main_new_arduino) "
+                "| serialtransfer-main2 (its older main2: never replies, nothing is confirmed)",
+                "v1")
+        .option("baud", "N",
+                "serial baud rate for tty coils (0: the protocol's, v1 115200, serialtransfer "
+                "500000, serialtransfer-main2 115200)",
+                "0")
+        .option("full-scale-A", "A",
+                "SerialTransfer firmware: every coil's current at duty 1 (coils.full_scale_A; "
+                "the calibration file's full_scale_A wins)")
         .option("um-per-px", "X",
                 "micrometres per pixel of a real camera (the simulator knows its own)")
         .option("fps", "F",
@@ -31,7 +37,8 @@ namespace {
 // "--fps, --config: " for an error in settings that these flags set.
 std::string flagsNamed(const ArgParser& p) {
     std::string named;
-    for (const char* flag : {"config", "source", "coils", "protocol", "baud", "um-per-px", "fps"}) {
+    for (const char* flag :
+         {"config", "source", "coils", "protocol", "baud", "full-scale-A", "um-per-px", "fps"}) {
         if (p.given(flag))
             named += (named.empty() ? "--" : ", --") + std::string(flag);
     }
@@ -59,6 +66,8 @@ pipeline::PipelineSettings settingsFromOptions(const ArgParser& p) {
         const long long baud = p.getInt("baud");
         s.coils.baud = static_cast<int>(std::clamp<long long>(baud, -1, 1'000'000'000));
     }
+    if (p.given("full-scale-A"))
+        s.coils.full_scale_A.fill(p.getDouble("full-scale-A"));
     if (p.given("um-per-px"))
         s.source.um_per_px = p.getDouble("um-per-px");
     if (p.given("fps")) {

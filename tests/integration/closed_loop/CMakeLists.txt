@@ -6,6 +6,7 @@ microsteer_add_gtest(microsteer_closed_loop_tests
     CliEmulatorTest.cpp
     CliAbsurdInputTest.cpp
     CliStallTest.cpp
+    LabFirmwareSteeringTest.cpp
     ${PROJECT_SOURCE_DIR}/tests/integration/coils_pty/ChildProcess.cpp
   LIBS microsteer_pipeline
   LABELS integration

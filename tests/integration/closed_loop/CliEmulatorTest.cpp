@@ -69,6 +69,39 @@ TEST(CliWithEmulator, CtrlCZeroesTheCoilsBeforeExiting) {
         << "the amplifier was not zeroed after SIGINT";
 }
 
+// Issue 17: the lab's two firmware, emulated as they run (their loop() ported): the CLI steers
+// through each and leaves it at zero; for main2, which never replies, it says nothing is
+// confirmed.
+class CliWithLabFirmware : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(CliWithLabFirmware, SteersThroughItAndLeavesItAtZero) {
+    const std::string protocol = GetParam();
+    Emulator emu({"--protocol", protocol});
+    ASSERT_FALSE(emu.pty.empty());
+    ChildProcess cli(MICROSTEER_CLI_PATH, {"run", "--coils", "tty:" + emu.pty, "--protocol",
+                                           protocol, "--frames", "120", "--seed", "8", "--select",
+                                           "639.5,511.5", "--target", "260.7,176.4", "--arm"});
+    const std::optional<int> status = cli.wait(60s);
+    ASSERT_TRUE(status) << "the CLI did not finish";
+    const std::string output = allLines(cli);
+    EXPECT_EQ(*status, 0) << output;
+    EXPECT_NE(output.find("field: on"), std::string::npos) << output;
+    EXPECT_EQ(output.find("coil fault"), std::string::npos) << output;
+    const bool main2 = protocol == "serialtransfer-main2";
+    EXPECT_EQ(output.find("nothing the coils do is confirmed") != std::string::npos, main2)
+        << output;
+    EXPECT_TRUE(emu.process.waitForLine("energised", 1s)) << allLines(emu.process);
+    EXPECT_TRUE(emu.process.waitForLine("every coil at zero", 5s)) << allLines(emu.process);
+}
+
+INSTANTIATE_TEST_SUITE_P(BothFirmware, CliWithLabFirmware,
+                         ::testing::Values("serialtransfer", "serialtransfer-main2"),
+                         [](const auto& info) {
+                             return std::string(info.param) == "serialtransfer"
+                                        ? std::string("MainNewArduino")
+                                        : std::string("Main2");
+                         });
+
 // Issue 18.3: an amplifier whose own limit (HELLO) is below the configured 2 A is limited to
 // it by the loop's limiter; before, the first command above 0.5 A faulted the run.
 TEST(CliWithEmulator, AnAmplifierWithASmallerLimitIsLimitedNotFaulted) {

@@ -176,7 +176,10 @@ TEST_P(CoilLinkPty, EmulatorStallMakesTheHostTimeOutAndSafeStop) {
     const auto s = d->status();
     EXPECT_FALSE(s.armed);
     EXPECT_NE(s.fault_flags & bit(CoilFault::LinkLost), 0u);
-    EXPECT_NE(s.message.find("stopped answering"), std::string::npos) << s.message;
+    // v1 answers each request; main_new_arduino streams its status every 20 ms on its own.
+    const char* why = GetParam() == WireProtocol::V1 ? "stopped answering"
+                                                     : "no status from the firmware";
+    EXPECT_NE(s.message.find(why), std::string::npos) << s.message;
     EXPECT_TRUE(s.commanded_A == CoilCurrents_A{});
     EXPECT_FALSE(d->apply(pattern(0)).ok());  // re-arming is explicit
     EXPECT_TRUE(emu.process->waitForLine("stalled", 1s));

@@ -10,6 +10,7 @@ microsteer_add_gtest(microsteer_coils_model_tests
     FieldCommanderTest.cpp
     CalibrationFitTest.cpp
     CalibrateCoilsCommandTest.cpp
+    CalibrationFullScaleTest.cpp
     ${PROJECT_SOURCE_DIR}/src/cli/CalibrateCoilsCommand.cpp
     ${PROJECT_SOURCE_DIR}/src/cli/ArgParser.cpp
     ${PROJECT_SOURCE_DIR}/src/cli/ProgressLine.cpp
