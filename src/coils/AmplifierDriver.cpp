@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "AmplifierHello.h"
+#include "IoWakeup.h"
 #include "LinkProtocol.h"
 #include "SerialTransferLink.h"
 #include "V1Link.h"
@@ -132,7 +133,8 @@ AmplifierDriver::AmplifierDriver(TransportFactory factory, WireProtocol protocol
     , protocol_(protocol)
     , layout_(std::move(layout))
     , factory_(std::move(factory))
-    , limits_A_(onTheWiresGrid(options, protocol)) {
+    , limits_A_(onTheWiresGrid(options, protocol))
+    , wakeup_(std::make_unique<IoWakeup>()) {
     status_.message = "connecting to " + description_;
     thread_ = std::thread([this] { run(); });
 }
@@ -146,9 +148,10 @@ AmplifierDriver::~AmplifierDriver() {
 
 void AmplifierDriver::safeStop() noexcept {
     // Atomics only: no lock, no allocation, nothing that can throw or wait. The I/O thread
-    // puts zeros and DISARM on the wire within one read slice.
+    // puts zeros and DISARM on the wire at once (woken by the eventfd; else within a read slice).
     armed_.store(false);
     stop_generation_.fetch_add(1);
+    wakeup_->notify();  // out of its poll now, not after the read slice
 }
 
 std::string AmplifierDriver::describe() const {
@@ -228,6 +231,7 @@ Result<void> AmplifierDriver::arm() {
                                                           status_.message + ")");
     }
     const std::uint64_t ticket = ++arm_requested_;
+    wakeup_->notify();
     const auto wait = options_.arm_timeout + milliseconds(500);
     if (!result_cv_.wait_for(lock, wait, [&] { return arm_done_ >= ticket; })) {
         return makeError(ErrorCategory::Timeout, "the amplifier did not confirm ARM");
@@ -256,6 +260,7 @@ Result<void> AmplifierDriver::apply(const CoilCurrents_A& currents_A) {
     }
     pending_currents_ = currents_A;
     currents_pending_ = true;
+    wakeup_->notify();
     return {};
 }
 
@@ -265,6 +270,7 @@ Result<CoilStatus> AmplifierDriver::queryStatus(milliseconds timeout) {
         return makeError(ErrorCategory::Disconnected, "amplifier disconnected: " + status_.message);
     }
     const std::uint64_t ticket = ++query_requested_;
+    wakeup_->notify();
     if (!result_cv_.wait_for(lock, timeout, [&] { return query_done_ >= ticket; })) {
         return makeError(ErrorCategory::Timeout,
                          "no STATUS reply within " + std::to_string(timeout.count()) + " ms");
@@ -419,7 +425,8 @@ void AmplifierDriver::run() {
 
     std::array<std::uint8_t, 512> buffer{};
     auto pump = [&](milliseconds slice) {
-        const auto r = io.transport->read(buffer, slice);
+        const auto r = io.transport->readOrWake(buffer, slice, wakeup_->fd());
+        wakeup_->drain();  // whatever woke it is looked at on this pass of the loop
         if (!r.ok()) {
             if (r.error().category == ErrorCategory::Disconnected) {
                 onDisconnected(r.error());

@@ -38,6 +38,7 @@ add_library(microsteer_coils STATIC
   AmplifierHello.cpp
   DeviceListing.cpp
   InMemoryTransport.cpp
+  IoWakeup.cpp
   LibusbCdcTransport.cpp
   LinuxCustomBaud.cpp
   OpenAmplifier.cpp

@@ -6,6 +6,7 @@
 #include <termios.h>
 #include <unistd.h>
 
+#include <array>
 #include <cerrno>
 #include <cstring>
 
@@ -154,15 +155,22 @@ Result<void> PosixSerialTransport::write(std::span<const std::uint8_t> bytes,
 
 Result<std::size_t> PosixSerialTransport::read(std::span<std::uint8_t> out,
                                                std::chrono::milliseconds timeout) {
-    pollfd p{fd_, POLLIN, 0};
-    const int r = ::poll(&p, 1, static_cast<int>(timeout.count()));
+    return readOrWake(out, timeout, -1);
+}
+
+Result<std::size_t> PosixSerialTransport::readOrWake(std::span<std::uint8_t> out,
+                                                     std::chrono::milliseconds timeout,
+                                                     int wake_fd) {
+    std::array<pollfd, 2> fds{pollfd{fd_, POLLIN, 0}, pollfd{wake_fd, POLLIN, 0}};
+    const int r = ::poll(fds.data(), wake_fd >= 0 ? 2 : 1, static_cast<int>(timeout.count()));
+    const pollfd& p = fds[0];
     if (r < 0) {
         if (errno == EINTR)
             return std::size_t{0};
         return lost("poll failed", errno);
     }
-    if (r == 0)
-        return std::size_t{0};
+    if (r == 0 || p.revents == 0)
+        return std::size_t{0};  // timed out, or woken by the driver
     if ((p.revents & POLLIN) == 0 && (p.revents & (POLLHUP | POLLERR | POLLNVAL))) {
         return lost("hung up", EIO);
     }

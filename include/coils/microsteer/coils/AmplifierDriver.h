@@ -36,6 +36,8 @@
 
 namespace microsteer::coils {
 
+class IoWakeup;  // src/coils/IoWakeup.h
+
 // V1: microsteer's own. SerialTransfer: the lab's main_new_arduino firmware (duty cycles,
 // status streamed every 20 ms). SerialTransferMain2: its older main2 firmware (field-level
 // slots, no replies: nothing is confirmed). docs/protocol.md.
@@ -142,6 +144,8 @@ class AmplifierDriver final : public CoilDriver {
     std::uint64_t query_done_{0};
     Result<void> query_result_{};
 
+    // Wakes the I/O thread out of its wait for bytes (safeStop, apply, arm, queries).
+    std::unique_ptr<IoWakeup> wakeup_;
     // Lock-free so that safeStop() can be called from anywhere.
     std::atomic<bool> armed_{false};
     std::atomic<std::uint64_t> stop_generation_{0};

@@ -26,6 +26,14 @@ class ByteTransport {
     // 0 bytes is a normal answer (nothing arrived); Disconnected when the device went away.
     virtual Result<std::size_t> read(std::span<std::uint8_t> out,
                                      std::chrono::milliseconds timeout) = 0;
+    // The same, but also returns (0 bytes) as soon as `wake_fd` becomes readable: the driver's
+    // eventfd, so a stop does not wait for the timeout. -1, or a transport that cannot poll a
+    // file descriptor beside its device (libusb, in memory): plain read().
+    virtual Result<std::size_t> readOrWake(std::span<std::uint8_t> out,
+                                           std::chrono::milliseconds timeout, int wake_fd) {
+        (void)wake_fd;
+        return read(out, timeout);
+    }
     virtual std::string describe() const = 0;
 
   protected:

@@ -23,6 +23,8 @@ class PosixSerialTransport final : public ByteTransport {
                        std::chrono::milliseconds timeout) override;
     Result<std::size_t> read(std::span<std::uint8_t> out,
                              std::chrono::milliseconds timeout) override;
+    Result<std::size_t> readOrWake(std::span<std::uint8_t> out, std::chrono::milliseconds timeout,
+                                   int wake_fd) override;
     std::string describe() const override;
 
   private:
