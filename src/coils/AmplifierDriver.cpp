@@ -704,8 +704,12 @@ void AmplifierDriver::run() {
                                          "coil " + std::to_string(*bad + 1) + " measures " +
                                              formatAmps(e.measured_A[*bad]) + " for " +
                                              formatAmps(io.commanded[*bad]) +
-                                             " commanded: open or shorted coil? Coils commanded "
-                                             "to zero; check the wiring, then arm again");
+                                             " commanded: open or shorted coil" +
+                                             (isSerialTransfer(protocol_)
+                                                  ? ", or coils.full_scale_A not the board's"
+                                                  : "") +
+                                             "? Coils commanded to zero; check the wiring, "
+                                             "then arm again");
                         }
                     }
                     if (answers_query)
