@@ -3,6 +3,7 @@
 add_library(microsteer_amplifier STATIC
   AmplifierCore.cpp
   AmplifierEvent.cpp
+  LabFirmware.cpp
   # The part the ATmega2560 firmware compiles too (firmware/microsteer_mega): C++14, no std::.
   portable/HBridgeDrive.cpp
   portable/LabBoardWiring.cpp

@@ -9,6 +9,7 @@ microsteer_add_gtest(microsteer_closed_loop_tests
     EventLogTest.cpp
     CameraFrameTest.cpp
     CliFieldModesTest.cpp
+    LabFirmwareSteeringTest.cpp
     ${PROJECT_SOURCE_DIR}/tests/integration/coils_pty/ChildProcess.cpp
   LIBS microsteer_pipeline
   LABELS integration

@@ -11,8 +11,11 @@
 // slew limit; DISARM zeroes every coil at once; STATUS_REQUEST -> STATUS; any other type ->
 // NACK. Every valid frame feeds the watchdog: armed and no valid frame for `watchdog` -> every
 // coil zeroed, disarmed, WatchdogExpired latched.
-// SerialTransfer behaviour: each command packet sets the six coil currents (if within limits)
-// and is answered with six measured currents; no arming, no watchdog.
+// SerialTransfer behaviour: the lab's firmware as LabFirmware ports it. Each good packet
+// replaces its action[] slots; every tick runs its loop(), whose coil duties (PWM, 1/255 steps)
+// times full_scale_A are the coil setpoints; no limits, no arming, no watchdog.
+// main_new_arduino streams six ACS712 readings every 20 ms whatever the host does; main2 never
+// sends a byte.
 
 #include <chrono>
 #include <cstdint>
@@ -24,6 +27,7 @@
 #include "microsteer/amplifier/AmplifierConfig.h"
 #include "microsteer/amplifier/AmplifierEvent.h"
 #include "microsteer/amplifier/portable/V1Peer.h"
+#include "microsteer/amplifier/LabFirmware.h"
 #include "microsteer/coils/ProtocolV1.h"
 #include "microsteer/coils/SerialTransferProtocol.h"
 
@@ -48,6 +52,8 @@ class AmplifierCore {
     CoilCurrents_A measured_A();
     std::uint32_t faultFlags() const { return peer_.faultFlags(); }
     std::uint64_t rxErrors() const;
+    // The SerialTransfer firmware's state (nullptr for protocol v1): its slots and coil drives.
+    const LabFirmware* labFirmware() const { return lab_firmware_ ? &*lab_firmware_ : nullptr; }
 
     // Fault injection (the emulator's flags).
     void injectOvercurrentAt(Micros at, std::size_t channel);
@@ -79,9 +85,9 @@ class AmplifierCore {
     };
 
     void handleSerialTransfer(const coils::serialtransfer::Packet& packet, Micros now);
+    void runLabFirmware(Micros now);
     void log(Micros at, AmplifierEventKind kind, std::string text);
     bool dropThisOne();
-    bool withinLimits(const CoilCurrents_A& a) const;
 
     AmplifierConfig config_;
     PeerIo peer_io_{*this};
@@ -89,6 +95,8 @@ class AmplifierCore {
     portable::V1FrameParser v1_parser_;
     FrameGate frame_gate_{*this};
     coils::serialtransfer::Decoder st_decoder_;
+    std::optional<LabFirmware> lab_firmware_;
+    std::optional<Micros> last_status_sent_;
     std::vector<std::uint8_t> output_;
     std::vector<AmplifierEvent> events_;
     std::mt19937_64 rng_;
