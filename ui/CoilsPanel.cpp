@@ -63,7 +63,10 @@ CoilsPanel::CoilsPanel(LoopPort& loop, QWidget* parent) : QWidget(parent), loop_
     protocol_ = new QComboBox(this);
     protocol_->setObjectName("coilProtocol");
     protocol_->addItem(tr("v1 (115200 baud)"), QStringLiteral("v1"));
-    protocol_->addItem(tr("SerialTransfer (500000 baud)"), QStringLiteral("serialtransfer"));
+    protocol_->addItem(tr("Lab firmware main_new_arduino (SerialTransfer, 500000 baud)"),
+                       QStringLiteral("serialtransfer"));
+    protocol_->addItem(tr("Lab firmware main2 (SerialTransfer, 115200 baud, unconfirmed)"),
+                       QStringLiteral("serialtransfer-main2"));
     protocol_->setToolTip(tr("The amplifier firmware's wire protocol (docs/protocol.md)"));
     form->addRow(tr("Protocol"), protocol_);
 

@@ -40,8 +40,12 @@ ControlPanel::ControlPanel(LoopPort& loop, QWidget* parent)
     mode_->setObjectName("controlMode");
     mode_->addItem(tr("Adaptive"), static_cast<int>(control::ControllerMode::Adaptive));
     mode_->addItem(tr("Paper (Algorithm 1)"), static_cast<int>(control::ControllerMode::Paper));
+    mode_->addItem(tr("Paper, as the authors coded it"),
+                   static_cast<int>(control::ControllerMode::PaperAsCoded));
     mode_->setToolTip(
         tr("Paper: Algorithm 1 as published (fixed N, field held for N positions).\n"
+           "Paper, as coded: the authors' own code (field re-aimed at the goal every frame, "
+           "rotation updated every 20 frames).\n"
            "Adaptive: N from the heading SNR, offset estimated every frame, latency "
            "compensated."));
     form->addRow(tr("Mode"), mode_);
@@ -189,11 +193,12 @@ void ControlPanel::apply() {
 }
 
 void ControlPanel::updateEnabled() {
-    const bool paper =
-        mode_->currentData().toInt() == static_cast<int>(control::ControllerMode::Paper);
+    const int mode = mode_->currentData().toInt();
+    const bool paper = mode == static_cast<int>(control::ControllerMode::Paper);
+    const bool adaptive = mode == static_cast<int>(control::ControllerMode::Adaptive);
     paper_n_->setEnabled(paper);
-    adaptive_n_->setEnabled(!paper);
-    velocity_window_s_->setEnabled(!paper && !adaptive_n_->isChecked());
+    adaptive_n_->setEnabled(adaptive);
+    velocity_window_s_->setEnabled(adaptive && !adaptive_n_->isChecked());
     lookahead_um_->setEnabled(following_->currentData().toInt() ==
                               static_cast<int>(control::PathFollowing::PurePursuit));
 }

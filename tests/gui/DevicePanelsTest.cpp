@@ -228,6 +228,11 @@ class DevicePanelsTest : public QObject {
         QCOMPARE(s.source.spec, std::string("sim"));  // the source is left alone
         QCOMPARE(s.control.hold_release_um, 33.0);
 
+        // The older lab firmware (main2) is a protocol of its own.
+        protocol->setCurrentIndex(protocol->findData(QStringLiteral("serialtransfer-main2")));
+        click("coilConnect");
+        QCOMPARE(loop_->restarts.back().coils.protocol, std::string("serialtransfer-main2"));
+        protocol->setCurrentIndex(protocol->findData(QStringLiteral("serialtransfer")));
         // USB, then back to the serial port: each backend keeps what was typed for it.
         backend->setCurrentIndex(static_cast<int>(CoilBackend::Usb));
         device->setEditText("2341:0043");

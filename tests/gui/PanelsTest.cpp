@@ -68,6 +68,12 @@ class PanelsTest : public QObject {
         QVERIFY(n->isEnabled());
         n->setValue(17);
         QCOMPARE(loop_->session.control.paper_window_n, 17);
+        // The authors' own code is a mode of its own: its N is not Algorithm 1's.
+        mode->setCurrentIndex(
+            mode->findData(static_cast<int>(control::ControllerMode::PaperAsCoded)));
+        QCOMPARE(loop_->session.control.mode, control::ControllerMode::PaperAsCoded);
+        QVERIFY(!n->isEnabled());
+        mode->setCurrentIndex(mode->findData(static_cast<int>(control::ControllerMode::Paper)));
         following->setCurrentIndex(
             following->findData(static_cast<int>(control::PathFollowing::NodeByNode)));
         QCOMPARE(loop_->session.control.path_following, control::PathFollowing::NodeByNode);
