@@ -16,6 +16,11 @@ namespace firmware {
 
 namespace {
 
+// More than a whole frame (73 bytes) and more than a pass's worth of input at 500000 baud
+// (a pass takes about 1 ms: 50 bytes), so input is never throttled while the host keeps to
+// what the link carries.
+constexpr int kMaxBytesPerPass = 96;
+
 portable::V1PeerConfig peerConfig() {
     portable::V1PeerConfig c = {};
     const char name[] = "microsteer-mega";
@@ -91,8 +96,11 @@ int main() {
     for (;;) {
         board.kickHardwareWatchdog();
         const int64_t now_us = board.now_us();
+        // A bounded share of the input per pass, so a host that sends faster than the replies
+        // can leave (STATUS replies are 4.7 times their requests) cannot hold the loop here
+        // past the hardware watchdog; the rest waits in the receive buffer, or is dropped there.
         uint8_t byte = 0;
-        while (board.readByte(byte))
+        for (int n = 0; n < kMaxBytesPerPass && board.readByte(byte); ++n)
             peer.receive(&byte, 1, now_us);
         peer.tick(now_us);
         io.drive(peer);

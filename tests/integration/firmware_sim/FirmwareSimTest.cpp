@@ -169,6 +169,39 @@ TEST(FirmwareOnSimulatedMega, WatchdogZeroesEveryLegAndInhibitsTheBridgesWhenThe
     EXPECT_TRUE(b.everyLegAtZero());
 }
 
+// A host asking for more than the link carries (every STATUS reply is 42 bytes for a 9-byte
+// request) must not keep the main loop in its receive path: before, the loop took every byte
+// that had arrived, the replies filled the transmit buffer, and one pass lasted as long as the
+// flood, longer than the hardware watchdog: the board reset and dropped the field.
+TEST(FirmwareOnSimulatedMega, AFloodOfRequestsNeitherResetsTheBoardNorStarvesTheWatchdog) {
+    Board b;
+    ASSERT_TRUE(b.mega);
+    b.armAndDrive({2000, 0, 0, 0, 0, 0}, milliseconds(100));
+    ASSERT_EQ(b.r(2), 102);
+    for (int i = 0; i < 300; ++i) {
+        b.mega->send(v1::encodeFrame(b.seq++, v1::MessageType::StatusRequest, {}));
+        b.mega->send(v1::encodeFrame(b.seq++, v1::MessageType::Heartbeat, {}));
+    }
+    // 300 x 18 bytes in, 300 x 54 bytes of replies: the link carries about a third of them, the
+    // rest is dropped in the receive buffer. 250 ms into it the host is still talking (or just
+    // done), so the board must be armed with its field on.
+    b.mega->runFor(milliseconds(250));
+    std::vector<v1::Frame> replies;
+    b.decoder.feed(b.mega->takeReceived(), replies);
+    EXPECT_GT(replies.size(), 60u);
+    EXPECT_EQ(b.r(2), 102) << "the field must stay on while the host talks";
+    EXPECT_TRUE(b.bridgesEnabled());
+    // The last STATUS it sent: still armed, nothing latched (a reset would have disarmed it).
+    std::optional<v1::StatusInfo> last;
+    for (const v1::Frame& f : replies) {
+        if (f.type == v1::MessageType::Status)
+            last = v1::decodeStatusInfo(f.payload);
+    }
+    ASSERT_TRUE(last.has_value());
+    EXPECT_TRUE(last->armed);
+    EXPECT_EQ(last->fault_flags, 0u);
+}
+
 TEST(FirmwareOnSimulatedMega, HardwareWatchdogResetsAHungMcuAndTheBoardComesBackDisarmed) {
     Board b;
     ASSERT_TRUE(b.mega);
