@@ -23,8 +23,13 @@ constexpr int64_t kWatchdog_us = 200000;
 // How fast the outputs follow a new setpoint, as the emulator's default.
 constexpr double kSlew_A_per_s = 100.0;
 
+// The fastest SET_WAVEFORM rotation accepted, in mHz. The waveform is rendered once a pass of
+// the main loop (about 1 ms armed, docs/firmware.md), so 100 Hz is still ten samples a turn.
+constexpr int32_t kWaveformMaxFrequency_mHz = 100000;
+
+// 1.1: SET_WAVEFORM (the rotating field rendered on the board).
 constexpr uint8_t kVersionMajor = 1;
-constexpr uint8_t kVersionMinor = 0;
+constexpr uint8_t kVersionMinor = 1;
 constexpr uint8_t kVersionPatch = 0;
 
 }  // namespace firmware

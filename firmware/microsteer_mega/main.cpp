@@ -1,5 +1,6 @@
 // microsteer's amplifier firmware for the lab's Arduino Mega 2560 board (docs/firmware.md):
-// protocol v1 with its 200 ms watchdog and limits, from the same portable code the host's
+// protocol v1 with its 200 ms watchdog, limits and rolling-field generator (SET_WAVEFORM,
+// rendered once a pass of the main loop), from the same portable code the host's
 // emulator runs (src/amplifier/portable), on the lab's pins and H-bridges, plus the
 // ATmega2560's hardware watchdog for a hung MCU. Plain avr-libc, no Arduino core.
 
@@ -36,6 +37,7 @@ portable::V1PeerConfig peerConfig() {
     }
     c.watchdog_us = kWatchdog_us;
     c.slew_A_per_s = kSlew_A_per_s;
+    c.waveform_max_frequency_mHz = kWaveformMaxFrequency_mHz;
     return c;
 }
 

@@ -65,6 +65,10 @@ portable::V1PeerConfig peerConfig(const AmplifierConfig& c) {
     }
     p.watchdog_us = c.watchdog.count();
     p.slew_A_per_s = c.slew_A_per_s;
+    const double max_mHz = std::round(c.waveform_max_frequency_Hz * 1000.0);
+    p.waveform_max_frequency_mHz = std::isnan(max_mHz) || max_mHz < 0.0
+                                       ? 0
+                                       : static_cast<std::int32_t>(std::min(max_mHz, 2e9));
     return p;
 }
 

@@ -8,6 +8,7 @@ add_library(microsteer_amplifier STATIC
   portable/HBridgeDrive.cpp
   portable/LabBoardWiring.cpp
   portable/V1FrameParser.cpp
+  portable/RotatingWaveform.cpp
   portable/V1Peer.cpp
 )
 target_link_libraries(microsteer_amplifier PUBLIC microsteer_core microsteer_coils_interface

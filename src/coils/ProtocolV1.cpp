@@ -25,6 +25,8 @@ const char* toString(MessageType type) {
             return "HEARTBEAT";
         case MessageType::StatusRequest:
             return "STATUS_REQUEST";
+        case MessageType::SetWaveform:
+            return "SET_WAVEFORM";
         case MessageType::Ack:
             return "ACK";
         case MessageType::HelloReply:
@@ -79,10 +81,10 @@ std::vector<std::uint8_t> encodeFrame(std::uint16_t sequence, MessageType type,
 }
 
 namespace {
-std::int32_t saturatedMilliamps(double mA) {
+std::int32_t saturatedInt32(double value) {
     constexpr double lo = std::numeric_limits<std::int32_t>::min();
     constexpr double hi = std::numeric_limits<std::int32_t>::max();
-    return static_cast<std::int32_t>(std::clamp(mA, lo, hi));
+    return static_cast<std::int32_t>(std::clamp(value, lo, hi));
 }
 }  // namespace
 
@@ -90,14 +92,14 @@ std::int32_t toMilliampsTowardZero(double current_A) {
     if (std::isnan(current_A))
         return 0;  // never put NaN on a coil
     // The quantised value is k/1000 to within an ulp: round() recovers k exactly.
-    return saturatedMilliamps(
+    return saturatedInt32(
         std::round(quantiseTowardZero_A(CurrentEncoding::Milliamps, current_A) * 1000.0));
 }
 
 std::int32_t toNearestMilliamps(double current_A) {
     if (std::isnan(current_A))
         return 0;
-    return saturatedMilliamps(std::round(current_A * 1000.0));
+    return saturatedInt32(std::round(current_A * 1000.0));
 }
 
 double fromMilliamps(std::int32_t current_mA) {
@@ -180,6 +182,67 @@ std::optional<StatusInfo> decodeStatusInfo(std::span<const std::uint8_t> payload
     info.last_applied_sequence = le::getU16(payload, 30);
     info.armed = payload[32] == 1;
     return info;
+}
+
+namespace {
+
+void putI24(std::vector<std::uint8_t>& out, std::int32_t v) {
+    const auto u = static_cast<std::uint32_t>(v);
+    out.push_back(static_cast<std::uint8_t>(u & 0xFF));
+    out.push_back(static_cast<std::uint8_t>((u >> 8) & 0xFF));
+    out.push_back(static_cast<std::uint8_t>((u >> 16) & 0xFF));
+}
+
+std::int32_t getI24(std::span<const std::uint8_t> in, std::size_t at) {
+    std::uint32_t u = static_cast<std::uint32_t>(in[at]) |
+                      (static_cast<std::uint32_t>(in[at + 1]) << 8) |
+                      (static_cast<std::uint32_t>(in[at + 2]) << 16);
+    if ((u & 0x800000u) != 0)
+        u |= 0xFF000000u;  // sign extension
+    return static_cast<std::int32_t>(u);
+}
+
+bool fitsI24(std::int32_t v) {
+    return v >= -kWaveformTermMax_mA && v <= kWaveformTermMax_mA;
+}
+
+}  // namespace
+
+std::optional<std::vector<std::uint8_t>> encodeWaveformInfo(const WaveformInfo& info) {
+    std::vector<std::uint8_t> out;
+    out.reserve(kWaveformInfoSize);
+    le::putI32(out, info.frequency_mHz);
+    for (const WaveformCoil& c : info.coils) {
+        if (!fitsI24(c.bias_mA) || !fitsI24(c.cos_mA) || !fitsI24(c.sin_mA))
+            return std::nullopt;
+        putI24(out, c.bias_mA);
+        putI24(out, c.cos_mA);
+        putI24(out, c.sin_mA);
+    }
+    return out;
+}
+
+std::optional<WaveformInfo> decodeWaveformInfo(std::span<const std::uint8_t> payload) {
+    if (payload.size() != kWaveformInfoSize)
+        return std::nullopt;
+    WaveformInfo info;
+    info.frequency_mHz = le::getI32(payload, 0);
+    for (std::size_t i = 0; i < kCoilCount; ++i) {
+        const std::size_t at = 4 + 9 * i;
+        info.coils[i] = {getI24(payload, at), getI24(payload, at + 3), getI24(payload, at + 6)};
+    }
+    return info;
+}
+
+std::int32_t toMillihertz(double frequency_Hz) {
+    if (std::isnan(frequency_Hz))
+        return 0;
+    return saturatedInt32(std::round(frequency_Hz * 1000.0));
+}
+
+double waveformPeak_mA(const WaveformCoil& coil) {
+    return std::abs(static_cast<double>(coil.bias_mA)) +
+           std::hypot(static_cast<double>(coil.cos_mA), static_cast<double>(coil.sin_mA));
 }
 
 std::vector<std::uint8_t> encodeAck(const AckInfo& info) {

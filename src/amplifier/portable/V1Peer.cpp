@@ -14,6 +14,7 @@ enum : uint8_t {
     kDisarm = 0x04,
     kHeartbeat = 0x05,
     kStatusRequest = 0x06,
+    kSetWaveform = 0x07,
     kAck = 0x80,
     kHelloReply = 0x81,
     kStatus = 0x86,
@@ -23,6 +24,8 @@ enum : uint8_t { kUnknownType = 1, kBadLength = 2, kNotArmed = 3, kOverLimit = 4
 
 constexpr uint8_t kHelloInfoSize = 46;
 constexpr uint8_t kStatusInfoSize = 33;
+// SET_WAVEFORM: frequency i32 mHz, then per coil bias, cos, sin as i24 mA (docs/protocol.md).
+constexpr uint8_t kWaveformInfoSize = 4 + 9 * kCoils;
 
 uint8_t* putU16(uint8_t* p, uint16_t v) {
     p[0] = static_cast<uint8_t>(v & 0xFF);
@@ -43,9 +46,21 @@ int32_t i32At(const uint8_t* p) {
     return static_cast<int32_t>(v);
 }
 
+// A little-endian two's-complement 24-bit integer, sign-extended.
+int32_t i24At(const uint8_t* p) {
+    uint32_t v = static_cast<uint32_t>(p[0]) | (static_cast<uint32_t>(p[1]) << 8) |
+                 (static_cast<uint32_t>(p[2]) << 16);
+    if ((v & 0x800000u) != 0)
+        v |= 0xFF000000u;
+    return static_cast<int32_t>(v);
+}
+
 }  // namespace
 
-V1Peer::V1Peer(const V1PeerConfig& config, V1PeerIo& io) : config_(config), io_(io) {}
+V1Peer::V1Peer(const V1PeerConfig& config, V1PeerIo& io) : config_(config), io_(io) {
+    for (size_t i = 0; i < kCoils; ++i)
+        limit_A_[i] = static_cast<double>(config_.limit_mA[i]) / 1000.0;
+}
 
 void V1Peer::receive(const uint8_t* bytes, size_t count, int64_t now_us) {
     receive_now_us_ = now_us;
@@ -87,6 +102,7 @@ void V1Peer::nack(const V1Frame& f, uint8_t reason) {
 }
 
 void V1Peer::zeroAll() {
+    waveform_.stop();
     for (size_t i = 0; i < kCoils; ++i) {
         setpoint_A_[i] = 0.0;
         output_A_[i] = 0.0;
@@ -100,6 +116,7 @@ void V1Peer::latchFault(uint32_t flags) {
 }
 
 void V1Peer::setSetpoints_A(const double setpoint_A[kCoils]) {
+    waveform_.stop();
     for (size_t i = 0; i < kCoils; ++i)
         setpoint_A_[i] = setpoint_A[i];
 }
@@ -152,8 +169,40 @@ void V1Peer::setCurrents(const V1Frame& f) {
             return;
         }
     }
+    waveform_.stop();  // a command replaces the waveform
     for (size_t i = 0; i < kCoils; ++i)
         setpoint_A_[i] = static_cast<double>(mA[i]) / 1000.0;
+    last_applied_sequence_ = f.sequence;
+    ack(f);
+}
+
+void V1Peer::setWaveform(const V1Frame& f) {
+    if (f.length != kWaveformInfoSize) {
+        nack(f, kBadLength);
+        return;
+    }
+    if (!armed_) {
+        nack(f, kNotArmed);
+        return;
+    }
+    Waveform w;
+    w.frequency_mHz = i32At(f.payload);
+    const int64_t f_mHz = w.frequency_mHz;
+    if (f_mHz > config_.waveform_max_frequency_mHz || -f_mHz > config_.waveform_max_frequency_mHz) {
+        nack(f, kOverLimit);
+        return;
+    }
+    for (size_t i = 0; i < kCoils; ++i) {
+        const uint8_t* p = f.payload + 4 + 9 * i;
+        w.coil[i].bias_mA = i24At(p);
+        w.coil[i].cos_mA = i24At(p + 3);
+        w.coil[i].sin_mA = i24At(p + 6);
+        if (!waveformPeakWithin(w.coil[i], config_.limit_mA[i])) {
+            nack(f, kOverLimit);  // refused whole, as SET_CURRENTS: the field would turn
+            return;
+        }
+    }
+    waveform_.play(w);  // continues the phase of a waveform already playing
     last_applied_sequence_ = f.sequence;
     ack(f);
 }
@@ -161,9 +210,9 @@ void V1Peer::setCurrents(const V1Frame& f) {
 void V1Peer::handle(const V1Frame& f, int64_t now_us) {
     has_last_valid_ = true;
     last_valid_us_ = now_us;
-    const bool is_command = f.type == kSetCurrents;
+    const bool is_command = f.type == kSetCurrents || f.type == kSetWaveform;
     if (!is_command && f.type >= kHello && f.type <= kStatusRequest && f.length != 0) {
-        nack(f, kBadLength);  // every message but SET_CURRENTS is empty
+        nack(f, kBadLength);  // every message but SET_CURRENTS and SET_WAVEFORM is empty
         return;
     }
     switch (f.type) {
@@ -194,6 +243,9 @@ void V1Peer::handle(const V1Frame& f, int64_t now_us) {
         case kSetCurrents:
             setCurrents(f);
             return;
+        case kSetWaveform:
+            setWaveform(f);
+            return;
         default:
             nack(f, kUnknownType);
             return;
@@ -209,6 +261,20 @@ void V1Peer::tick(int64_t now_us) {
         const int64_t silent_us = now_us - last_valid_us_;
         latchFault(kFaultWatchdogExpired);
         io_.onEvent(PeerEvent::WatchdogZeroed, now_us, silent_us);
+    }
+
+    // A waveform's next sample becomes the setpoints, inside the limits: its peak was checked
+    // exactly, so this only trims the last bit of rounding of cos and sin.
+    if (waveform_.playing()) {
+        waveform_.advance(dt_us);
+        for (size_t i = 0; i < kCoils; ++i) {
+            double a = waveform_.current_A(i);
+            if (a > limit_A_[i])
+                a = limit_A_[i];
+            else if (a < -limit_A_[i])
+                a = -limit_A_[i];
+            setpoint_A_[i] = a;
+        }
     }
 
     // Outputs follow the setpoints at the slew limit.

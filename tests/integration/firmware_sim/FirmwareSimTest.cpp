@@ -3,6 +3,9 @@
 // registers, the 200 ms watchdog and the hardware watchdog, all in simulated CPU time.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include "SimulatedMega.h"
@@ -229,6 +232,139 @@ TEST(FirmwareOnSimulatedMega, HardwareWatchdogResetsAHungMcuAndTheBoardComesBack
     const auto s = b.status();
     ASSERT_TRUE(s.has_value());
     EXPECT_FALSE(s->armed);
+}
+
+// +x (lab coil 2) and +y (lab coil 1) as the board drives them: PWMR − PWML, in 1/255 of full
+// scale (both channels' duty sign is +).
+int signedDuty(const Board& b, int lab_coil) {
+    return static_cast<int>(b.r(lab_coil)) - static_cast<int>(b.l(lab_coil));
+}
+
+// Where a sampled signed duty changes sign, the midpoint between the last sample of one sign
+// and the first of the other (the PWM reads 0 for |duty| < 1/255 around the crossing).
+std::vector<double> signChanges_ms(const std::vector<int>& duty, double step_ms) {
+    std::vector<double> out;
+    int last_sign = 0;
+    std::size_t last_index = 0;
+    for (std::size_t i = 0; i < duty.size(); ++i) {
+        const int sign = (duty[i] > 0) - (duty[i] < 0);
+        if (sign == 0)
+            continue;
+        if (last_sign != 0 && sign != last_sign)
+            out.push_back(0.5 * static_cast<double>(last_index + i) * step_ms);
+        last_sign = sign;
+        last_index = i;
+    }
+    return out;
+}
+
+v1::WaveformInfo fiveHertzOnXAndY() {
+    v1::WaveformInfo w;
+    w.frequency_mHz = 5000;
+    w.coils[0] = {0, 2000, 0};  // +x: 2 A cos
+    w.coils[2] = {0, 0, 2000};  // +y: 2 A sin
+    return w;
+}
+
+TEST(FirmwareOnSimulatedMega, RendersARotatingWaveformOnTheLabsLegsAndItsWatchdogStopsIt) {
+    Board b;
+    ASSERT_TRUE(b.mega);
+    const auto hello = b.exchange(v1::MessageType::Hello, {});
+    ASSERT_EQ(hello.size(), 1u);
+    EXPECT_EQ(v1::decodeHelloInfo(hello[0].payload)->version_minor, 1);
+    ASSERT_EQ(b.exchange(v1::MessageType::Arm, {}).at(0).type, v1::MessageType::Ack);
+    // Beyond the 5 A full scale on +y (3 + 4 > 5 at the peak, though each term is within it).
+    v1::WaveformInfo over = fiveHertzOnXAndY();
+    over.coils[2] = {3000, 0, 2001};
+    const auto refused = b.exchange(v1::MessageType::SetWaveform, *v1::encodeWaveformInfo(over));
+    ASSERT_EQ(refused.at(0).type, v1::MessageType::Nack);
+    EXPECT_EQ(v1::decodeNack(refused[0].payload)->reason, v1::NackReason::OverLimit);
+    b.mega->send(v1::encodeFrame(b.seq++, v1::MessageType::SetWaveform,
+                                 *v1::encodeWaveformInfo(fiveHertzOnXAndY())));
+    // 1 ms samples of both coils for 1 s, a heartbeat every 50 ms.
+    std::vector<int> x;
+    std::vector<int> y;
+    for (int ms = 0; ms < 1000; ++ms) {
+        if (ms % 50 == 49)
+            b.mega->send(v1::encodeFrame(b.seq++, v1::MessageType::Heartbeat, {}));
+        b.mega->runFor(milliseconds(1));
+        x.push_back(signedDuty(b, 2));
+        y.push_back(signedDuty(b, 1));
+    }
+    std::vector<v1::Frame> replies;
+    b.decoder.feed(b.mega->takeReceived(), replies);
+    ASSERT_FALSE(replies.empty());
+    EXPECT_EQ(replies.front().type, v1::MessageType::Ack) << "the SET_WAVEFORM";
+    EXPECT_TRUE(b.bridgesEnabled());
+    // 5 Hz: each coil changes sign every 100 ms (the board's own clock, simulated cycles).
+    const auto x_changes = signChanges_ms(x, 1.0);
+    const auto y_changes = signChanges_ms(y, 1.0);
+    ASSERT_GE(x_changes.size(), 9u);
+    ASSERT_GE(y_changes.size(), 9u);
+    for (std::size_t i = 1; i < x_changes.size(); ++i)
+        EXPECT_NEAR(x_changes[i] - x_changes[i - 1], 100.0, 1.5) << i;
+    for (std::size_t i = 1; i < y_changes.size(); ++i)
+        EXPECT_NEAR(y_changes[i] - y_changes[i - 1], 100.0, 1.5) << i;
+    // +y a quarter turn (50 ms) after +x: sin after cos, the field turns from +x to +y.
+    EXPECT_NEAR(std::fmod(y_changes[0] - x_changes[0] + 100.0, 100.0), 50.0, 2.0);
+    // The peak: 2 A of 5 A is 102 of 255 (truncated), never more.
+    int x_peak = 0;
+    for (const int d : x)
+        x_peak = std::max(x_peak, std::abs(d));
+    EXPECT_GE(x_peak, 100);
+    EXPECT_LE(x_peak, 102);
+
+    // The host falls silent. 186 ms after its last frame the field still turns...
+    b.exchange(v1::MessageType::Heartbeat, {});  // the last valid frame: 6 ms ago on return
+    std::vector<int> late;
+    for (int ms = 0; ms < 180; ++ms) {
+        b.mega->runFor(milliseconds(1));
+        late.push_back(signedDuty(b, 2));
+        ASSERT_NE(std::abs(signedDuty(b, 2)) + std::abs(signedDuty(b, 1)), 0) << ms;
+    }
+    EXPECT_GE(signChanges_ms(late, 1.0).size(), 1u);
+    EXPECT_TRUE(b.bridgesEnabled());
+    // ...and by 216 ms every leg is at zero, every bridge inhibited, and it stays so.
+    b.mega->runFor(milliseconds(30));
+    EXPECT_TRUE(b.everyLegAtZero());
+    EXPECT_TRUE(b.bridgesInhibited());
+    const auto s = b.status();
+    ASSERT_TRUE(s.has_value());
+    EXPECT_FALSE(s->armed);
+    EXPECT_EQ(s->fault_flags, static_cast<std::uint32_t>(coils::CoilFault::WatchdogExpired));
+    for (int ms = 0; ms < 100; ++ms) {
+        b.mega->runFor(milliseconds(1));
+        ASSERT_TRUE(b.everyLegAtZero()) << ms;
+    }
+}
+
+// The firmware renders the waveform once a pass of its main loop: that pass is its update
+// rate. A 5 A, 50 Hz waveform asks more than the 100 A/s slew, so the +x leg moves on every
+// pass; the mean time between its changes is the pass (simulated time, so exact and
+// independent of this machine).
+TEST(FirmwareOnSimulatedMega, UpdatesTheWaveformOncePerPassOfItsMainLoop) {
+    Board b;
+    ASSERT_TRUE(b.mega);
+    ASSERT_EQ(b.exchange(v1::MessageType::Arm, {}).at(0).type, v1::MessageType::Ack);
+    v1::WaveformInfo w;
+    w.frequency_mHz = 50000;
+    w.coils[0] = {0, 5000, 0};
+    ASSERT_EQ(b.exchange(v1::MessageType::SetWaveform, *v1::encodeWaveformInfo(w)).at(0).type,
+              v1::MessageType::Ack);
+    int changes = 0;
+    int previous = signedDuty(b, 2);
+    const auto start = b.mega->now();
+    for (int step = 0; step < 4000; ++step) {  // 40 ms in 10 µs steps
+        b.mega->runFor(microseconds(10));
+        const int d = signedDuty(b, 2);
+        changes += d != previous;
+        previous = d;
+    }
+    const double pass_ms = static_cast<double>((b.mega->now() - start).count()) / 1000.0 / changes;
+    std::printf("firmware main loop with a waveform: %.3f ms a pass (%d updates in 40 ms)\n",
+                pass_ms, changes);
+    EXPECT_GT(pass_ms, 0.2);
+    EXPECT_LT(pass_ms, 2.0) << "ten updates a turn at 50 Hz need at most 2 ms a pass";
 }
 
 }  // namespace

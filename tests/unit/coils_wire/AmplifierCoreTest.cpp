@@ -1,6 +1,9 @@
 // The portable amplifier logic on a simulated clock: exact, no sleeping.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <vector>
+
 #include "microsteer/amplifier/AmplifierCore.h"
 #include "microsteer/coils/CoilDriver.h"
 
@@ -131,6 +134,55 @@ TEST(AmplifierCore, InjectedOvercurrentZeroesDisarmsAndLatches) {
     h.send(v1::MessageType::Arm, {}, milliseconds(40));  // explicit re-arm clears the latch
     EXPECT_TRUE(h.amp.armed());
     EXPECT_EQ(h.amp.faultFlags(), 0u);
+}
+
+// The emulator renders SET_WAVEFORM itself, every tick (1 ms in microsteer-amp-emulator): a
+// 5 Hz rotation, +x on cos and +y on sin at 1 A, crosses zero every 100 ms on each coil, +y a
+// quarter turn behind +x; the HELLO says 1.1, the version that has it.
+TEST(AmplifierCore, RendersARotatingWaveformAtItsOwnRateAndAFaultEndsIt) {
+    Harness h;
+    const auto hello = h.send(v1::MessageType::Hello, {}, milliseconds(0));
+    ASSERT_EQ(hello.size(), 1u);
+    EXPECT_EQ(v1::decodeHelloInfo(hello[0].payload)->version_minor, 1);
+    h.send(v1::MessageType::Arm, {}, milliseconds(0));
+    v1::WaveformInfo w;
+    w.frequency_mHz = 5000;
+    w.coils[0] = {0, 1000, 0};
+    w.coils[2] = {0, 0, 1000};
+    const auto r =
+        h.send(v1::MessageType::SetWaveform, *v1::encodeWaveformInfo(w), milliseconds(1));
+    ASSERT_EQ(r.size(), 1u);
+    ASSERT_EQ(r[0].type, v1::MessageType::Ack);
+    std::vector<double> x_crossings_ms;
+    double previous_x = h.amp.output_A()[0];
+    for (int t = 2; t <= 1100; ++t) {
+        if (t % 50 == 0)
+            h.send(v1::MessageType::Heartbeat, {}, milliseconds(t));
+        else
+            h.amp.tick(milliseconds(t));
+        const double x = h.amp.output_A()[0];
+        const double y = h.amp.output_A()[2];
+        ASSERT_LE(std::hypot(x, y), 1.0 + 1e-9) << t;
+        if (t > 50 && (previous_x > 0.0) != (x > 0.0)) {
+            // Linear interpolation between the two updates around the crossing.
+            x_crossings_ms.push_back(t - 1 + previous_x / (previous_x - x));
+            // cos crosses zero at θ = π/2 (going down) or 3π/2 (going up): sin = ±1 there.
+            EXPECT_NEAR(std::abs(y), 1.0, 0.01) << t;
+            EXPECT_EQ(y > 0.0, x < previous_x) << t;
+        }
+        previous_x = x;
+    }
+    ASSERT_GE(x_crossings_ms.size(), 10u);
+    for (std::size_t i = 0; i < x_crossings_ms.size(); ++i) {
+        // From phase 0 at 1 ms: cos crosses zero at 1 + 50 + 100 k ms.
+        const double expected = 51.0 + 100.0 * static_cast<double>(i);
+        EXPECT_NEAR(x_crossings_ms[i], expected, 0.05) << i;
+    }
+    h.amp.injectOvercurrentAt(milliseconds(1101), 0);
+    h.amp.tick(milliseconds(1101));
+    h.amp.tick(milliseconds(1150));
+    for (const double a : h.amp.output_A())
+        EXPECT_EQ(a, 0.0);
 }
 
 }  // namespace

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "microsteer/coils/ProtocolV1.h"
@@ -17,6 +19,26 @@ const Bytes kGoldenSetCurrents{0xA5, 0x5A, 0x01, 0x07, 0x00, 0x02, 0x18, 0xE8, 0
                                0x00, 0x00, 0x00, 0x00, 0x00, 0xFF, 0xFF, 0xFF, 0xFF, 0x42, 0x7E};
 // HEARTBEAT, seq 0x1234, empty payload, CRC 0x8FB3.
 const Bytes kGoldenHeartbeat{0xA5, 0x5A, 0x01, 0x34, 0x12, 0x05, 0x00, 0xB3, 0x8F};
+
+// SET_WAVEFORM, seq 9, 2.5 Hz; per coil bias, cos, sin in mA: +x {0, 1000, 0}, -x {0, 1000,
+// 0}, +y {0, 0, -1000}, -y {0, 0, -1000}, +z {500, 0, 0}, -z {-1, 8388607, -8388607} (the
+// int24 extremes); worked out with struct.pack('<i', v)[:3] and binascii.crc_hqx(b, 0xFFFF):
+// length 0x3A = 58, CRC 0x5C2B sent as 2B 5C.
+const Bytes kGoldenSetWaveform{
+    0xA5, 0x5A, 0x01, 0x09, 0x00, 0x07, 0x3A, 0xC4, 0x09, 0x00, 0x00, 0x00, 0x00, 0x00,
+    0xE8, 0x03, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0xE8, 0x03, 0x00, 0x00, 0x00,
+    0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x18, 0xFC, 0xFF, 0x00, 0x00, 0x00, 0x00,
+    0x00, 0x00, 0x18, 0xFC, 0xFF, 0xF4, 0x01, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00,
+    0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0x7F, 0x01, 0x00, 0x80, 0x2B, 0x5C};
+
+WaveformInfo goldenWaveform() {
+    WaveformInfo w;
+    w.frequency_mHz = 2500;
+    w.coils = {WaveformCoil{0, 1000, 0},  WaveformCoil{0, 1000, 0},
+               WaveformCoil{0, 0, -1000}, WaveformCoil{0, 0, -1000},
+               WaveformCoil{500, 0, 0},   WaveformCoil{-1, 8388607, -8388607}};
+    return w;
+}
 
 TEST(ProtocolV1, EncodesSetCurrentsToTheGoldenBytes) {
     const Bytes payload = encodeCurrents({1000, -500, 250, 0, 0, -1});
@@ -158,6 +180,47 @@ TEST(ProtocolV1, RandomBytesNeverCrashAndGoodFramesStillDecode) {
     // heartbeat must survive, and the noise must show up as counted errors.
     EXPECT_EQ(heartbeats, good_sent);
     EXPECT_GT(d.stats().errors(), 1000u);
+}
+
+TEST(ProtocolV1, EncodesSetWaveformToTheGoldenBytes) {
+    const auto payload = encodeWaveformInfo(goldenWaveform());
+    ASSERT_TRUE(payload.has_value());
+    EXPECT_EQ(payload->size(), kWaveformInfoSize);
+    EXPECT_EQ(encodeFrame(9, MessageType::SetWaveform, *payload), kGoldenSetWaveform);
+}
+
+TEST(ProtocolV1, DecodesTheGoldenWaveformWithItsSigns) {
+    Decoder d;
+    std::vector<Frame> frames;
+    d.feed(kGoldenSetWaveform, frames);
+    ASSERT_EQ(frames.size(), 1u);
+    EXPECT_EQ(frames[0].type, MessageType::SetWaveform);
+    const auto w = decodeWaveformInfo(frames[0].payload);
+    ASSERT_TRUE(w.has_value());
+    EXPECT_EQ(*w, goldenWaveform());
+    EXPECT_EQ(w->coils[5].bias_mA, -1);  // sign-extended from FF FF FF
+    EXPECT_EQ(std::string(toString(MessageType::SetWaveform)), "SET_WAVEFORM");
+}
+
+TEST(ProtocolV1, AWaveformTermBeyondInt24IsRefusedNotClipped) {
+    WaveformInfo w = goldenWaveform();
+    w.coils[2].sin_mA = kWaveformTermMax_mA + 1;
+    EXPECT_FALSE(encodeWaveformInfo(w).has_value());
+    w.coils[2].sin_mA = -kWaveformTermMax_mA - 1;
+    EXPECT_FALSE(encodeWaveformInfo(w).has_value());
+    w.coils[2].sin_mA = -kWaveformTermMax_mA;
+    const auto p = encodeWaveformInfo(w);
+    ASSERT_TRUE(p.has_value());
+    EXPECT_EQ(decodeWaveformInfo(*p)->coils[2].sin_mA, -kWaveformTermMax_mA);
+    EXPECT_FALSE(decodeWaveformInfo(std::span(p->data(), p->size() - 1)).has_value());
+}
+
+TEST(ProtocolV1, WaveformFrequencyAndPeak) {
+    EXPECT_EQ(toMillihertz(2.5), 2500);
+    EXPECT_EQ(toMillihertz(-0.0126), -13);
+    EXPECT_EQ(toMillihertz(std::nan("")), 0);
+    EXPECT_EQ(toMillihertz(1e12), 2147483647);
+    EXPECT_DOUBLE_EQ(waveformPeak_mA({-100, 300, -400}), 600.0);
 }
 
 }  // namespace

@@ -21,7 +21,7 @@ struct AmplifierConfig {
     AmplifierProtocol protocol{AmplifierProtocol::V1};
     std::string firmware_name{"microsteer-emu"};
     std::uint8_t version_major{1};
-    std::uint8_t version_minor{0};
+    std::uint8_t version_minor{1};  // 1.1: SET_WAVEFORM
     std::uint8_t version_patch{0};
     // What the amplifier delivers and accepts per coil; a command above it is refused whole.
     CoilCurrents_A max_current_A{5.0, 5.0, 5.0, 5.0, 5.0, 5.0};
@@ -30,6 +30,9 @@ struct AmplifierConfig {
     // in whole milliamperes, toward zero (a 1.5 mA amplifier reports 1 mA, never 2).
     std::optional<std::int32_t> hello_max_current_mA;
     double slew_A_per_s{100.0};
+    // v1's SET_WAVEFORM: the fastest rotation accepted (either sense). The emulator renders a
+    // waveform at its tick, every millisecond, so 100 Hz is ten samples a turn.
+    double waveform_max_frequency_Hz{100.0};
     // SerialTransfer firmware: the current each coil (host channel order) carries at duty 1,
     // the H-bridge fully on. The host's coils.full_scale_A should say the same.
     CoilCurrents_A full_scale_A{5.0, 5.0, 5.0, 5.0, 5.0, 5.0};

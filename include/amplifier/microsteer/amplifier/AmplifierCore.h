@@ -8,9 +8,10 @@
 //
 // Protocol v1 behaviour: HELLO -> HELLO_REPLY; ARM clears latched faults and arms;
 // SET_CURRENTS (armed, within limits) sets the setpoints, which the outputs follow at the
-// slew limit; DISARM zeroes every coil at once; STATUS_REQUEST -> STATUS; any other type ->
-// NACK. Every valid frame feeds the watchdog: armed and no valid frame for `watchdog` -> every
-// coil zeroed, disarmed, WatchdogExpired latched.
+// slew limit; SET_WAVEFORM plays a rotating field rendered at every tick, phase-continuous
+// across waveforms (portable/RotatingWaveform.h); DISARM zeroes every coil at once;
+// STATUS_REQUEST -> STATUS; any other type -> NACK. Every valid frame feeds the watchdog: armed and
+// no valid frame for `watchdog` -> every coil zeroed, disarmed, WatchdogExpired latched.
 // SerialTransfer behaviour: the lab's firmware as LabFirmware ports it. Each good packet
 // replaces its action[] slots; every tick runs its loop(), whose coil duties (PWM, 1/255 steps)
 // times full_scale_A are the coil setpoints; no limits, no arming, no watchdog.
@@ -26,8 +27,8 @@
 
 #include "microsteer/amplifier/AmplifierConfig.h"
 #include "microsteer/amplifier/AmplifierEvent.h"
-#include "microsteer/amplifier/portable/V1Peer.h"
 #include "microsteer/amplifier/LabFirmware.h"
+#include "microsteer/amplifier/portable/V1Peer.h"
 #include "microsteer/coils/ProtocolV1.h"
 #include "microsteer/coils/SerialTransferProtocol.h"
 

@@ -34,6 +34,7 @@ enum class MessageType : std::uint8_t {
     Disarm = 0x04,         // host -> amp, empty; zeroes every coil; answered by Ack
     Heartbeat = 0x05,      // host -> amp, empty; feeds the watchdog; answered by Ack
     StatusRequest = 0x06,  // host -> amp, empty; answered by Status
+    SetWaveform = 0x07,    // host -> amp, see WaveformInfo; answered by Ack/Nack
     Ack = 0x80,            // amp -> host: seq u16, type u8
     HelloReply = 0x81,     // amp -> host: see HelloInfo
     Status = 0x86,         // amp -> host: see StatusInfo
@@ -43,8 +44,9 @@ enum class MessageType : std::uint8_t {
 enum class NackReason : std::uint8_t {
     UnknownType = 1,
     BadLength = 2,
-    NotArmed = 3,   // SET_CURRENTS while disarmed
-    OverLimit = 4,  // a current beyond the amplifier's limit: the command is not applied
+    NotArmed = 3,   // SET_CURRENTS or SET_WAVEFORM while disarmed
+    OverLimit = 4,  // a current (a waveform's peak) or a waveform's frequency beyond the
+                    // amplifier's limit: the command is not applied
     Faulted = 5,    // ARM refused while a fault latches
 };
 
@@ -94,6 +96,25 @@ struct StatusInfo {  // 33 bytes
 };
 inline constexpr std::size_t kStatusInfoSize = 33;
 
+// SET_WAVEFORM: a field rotating at `frequency_mHz`, already turned into coil currents by the
+// host, which the amplifier renders at its own update rate, phase-continuously from one
+// waveform to the next (docs/protocol.md, "SET_WAVEFORM"): coil k carries
+//     I_k = bias_mA + cos_mA · cos θ + sin_mA · sin θ,    θ advancing by 2π f dt.
+struct WaveformCoil {
+    std::int32_t bias_mA{0};
+    std::int32_t cos_mA{0};
+    std::int32_t sin_mA{0};
+    bool operator==(const WaveformCoil&) const = default;
+};
+struct WaveformInfo {  // 58 bytes: f i32 mHz, then per coil bias, cos, sin as i24 mA
+    std::int32_t frequency_mHz{0};
+    std::array<WaveformCoil, kCoilCount> coils{};
+    bool operator==(const WaveformInfo&) const = default;
+};
+inline constexpr std::size_t kWaveformInfoSize = 58;
+// Each term crosses the wire as a signed 24-bit integer.
+inline constexpr std::int32_t kWaveformTermMax_mA = 8388607;
+
 struct AckInfo {
     std::uint16_t sequence{0};
     MessageType type{MessageType::Hello};
@@ -110,6 +131,14 @@ std::vector<std::uint8_t> encodeCurrents(const Milliamps6& currents_mA);
 std::optional<Milliamps6> decodeCurrents(std::span<const std::uint8_t> payload);
 std::vector<std::uint8_t> encodeStatusInfo(const StatusInfo& info);
 std::optional<StatusInfo> decodeStatusInfo(std::span<const std::uint8_t> payload);
+// Empty when a term is outside ±kWaveformTermMax_mA (nothing is clipped: that would turn the
+// field).
+std::optional<std::vector<std::uint8_t>> encodeWaveformInfo(const WaveformInfo& info);
+std::optional<WaveformInfo> decodeWaveformInfo(std::span<const std::uint8_t> payload);
+// A frequency on the wire: nearest millihertz, saturated to int32, NaN as 0.
+std::int32_t toMillihertz(double frequency_Hz);
+// The waveform's exact peak on one coil, |bias| + sqrt(cos² + sin²), in mA.
+double waveformPeak_mA(const WaveformCoil& coil);
 std::vector<std::uint8_t> encodeAck(const AckInfo& info);
 std::optional<AckInfo> decodeAck(std::span<const std::uint8_t> payload);
 std::vector<std::uint8_t> encodeNack(const NackInfo& info);

@@ -2,21 +2,24 @@
 // Protocol v1's amplifier side as the firmware runs it: HELLO -> HELLO_REPLY; ARM clears
 // latched faults and arms; SET_CURRENTS (armed, every coil within its limit) sets the
 // setpoints, which the outputs follow at the slew limit; DISARM zeroes every coil at once;
-// HEARTBEAT is acknowledged; STATUS_REQUEST -> STATUS; any other type -> NACK. Every valid
-// frame feeds the watchdog: armed and no valid frame for `watchdog_us` -> every coil zeroed,
-// disarmed, WatchdogExpired latched. Portable C++14 (see V1FrameParser.h): the host's
-// AmplifierCore (the emulator) and firmware/microsteer_mega run this same code.
+// HEARTBEAT is acknowledged; STATUS_REQUEST -> STATUS; SET_WAVEFORM (armed, its peak on every
+// coil within the limit, its frequency within `waveform_max_frequency_mHz`) plays a rotating
+// field rendered at every tick (RotatingWaveform.h), phase-continuous from one waveform to the
+// next, until SET_CURRENTS, DISARM, a fault or the watchdog ends it; any other type -> NACK.
+// Every valid frame feeds the watchdog: armed and no valid frame for `watchdog_us` -> every
+// coil zeroed, the waveform stopped, disarmed, WatchdogExpired latched. Portable C++14 (see
+// V1FrameParser.h): the host's AmplifierCore (the emulator) and firmware/microsteer_mega run this
+// same code.
 
 #include <stddef.h>
 #include <stdint.h>
 
+#include "microsteer/amplifier/portable/RotatingWaveform.h"
 #include "microsteer/amplifier/portable/V1FrameParser.h"
 
 namespace microsteer {
 namespace amplifier {
 namespace portable {
-
-constexpr size_t kCoils = 6;
 
 // coils::CoilFault's bits that the amplifier itself latches.
 constexpr uint32_t kFaultOvercurrent = 1u << 0;
@@ -54,6 +57,9 @@ struct V1PeerConfig {
     int32_t hello_max_current_mA[kCoils];
     int64_t watchdog_us;
     double slew_A_per_s;
+    // A SET_WAVEFORM faster than this (either sense) is refused (NACK over limit): the peer
+    // renders at its tick rate and needs several ticks a turn.
+    int32_t waveform_max_frequency_mHz;
 };
 
 class V1Peer : private V1FrameSink {
@@ -64,18 +70,22 @@ class V1Peer : private V1FrameSink {
     void receive(const uint8_t* bytes, size_t count, int64_t now_us);
     // One frame already parsed (the emulator's drop-every fault sits between parser and peer).
     void handle(const V1Frame& frame, int64_t now_us);
-    // Watchdog, then the outputs' slew toward the setpoints. Call often (the firmware: every
-    // pass of its main loop; the emulator: every millisecond).
+    // Watchdog, then the waveform's next sample (while one plays) as the setpoints, then the
+    // outputs' slew toward the setpoints. Call often (the firmware: every pass of its main
+    // loop, about 1 ms; the emulator: every millisecond): that is the waveform's update rate.
     void tick(int64_t now_us);
     // A fault found outside the protocol (an overcurrent): zero, disarm, latch `flags`.
     void latchFault(uint32_t flags);
     // Setpoints from another protocol's command (the emulator's SerialTransfer profile),
-    // already checked against the limits by the caller.
+    // already checked against the limits by the caller. Stops a waveform.
     void setSetpoints_A(const double setpoint_A[kCoils]);
 
     bool armed() const { return armed_; }
     uint32_t faultFlags() const { return faults_; }
     double output_A(size_t coil) const { return output_A_[coil]; }
+    double setpoint_A(size_t coil) const { return setpoint_A_[coil]; }
+    bool waveformPlaying() const { return waveform_.playing(); }
+    const WaveformGenerator& waveform() const { return waveform_; }
     const V1ParserStats& parserStats() const { return parser_.stats(); }
 
   private:
@@ -86,9 +96,11 @@ class V1Peer : private V1FrameSink {
     void hello(const V1Frame& f);
     void status(const V1Frame& f);
     void setCurrents(const V1Frame& f);
+    void setWaveform(const V1Frame& f);
     void zeroAll();
 
     V1PeerConfig config_;
+    double limit_A_[kCoils];  // config_.limit_mA in amperes, for clamping a waveform
     V1PeerIo& io_;
     V1FrameParser parser_;
     int64_t receive_now_us_ = 0;
@@ -100,6 +112,7 @@ class V1Peer : private V1FrameSink {
     int64_t last_valid_us_ = 0;
     bool has_last_tick_ = false;
     int64_t last_tick_us_ = 0;
+    WaveformGenerator waveform_;
     double setpoint_A_[kCoils] = {};
     double output_A_[kCoils] = {};
 };
