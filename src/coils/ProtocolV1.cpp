@@ -203,7 +203,7 @@ std::int32_t getI24(std::span<const std::uint8_t> in, std::size_t at) {
 }
 
 bool fitsI24(std::int32_t v) {
-    return v >= -kWaveformTermMax_mA && v <= kWaveformTermMax_mA;
+    return v >= kWaveformTermMin_mA && v <= kWaveformTermMax_mA;
 }
 
 }  // namespace

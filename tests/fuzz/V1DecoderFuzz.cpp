@@ -78,8 +78,9 @@ void checkReencodes(const Frame& frame) {
           "an accepted frame re-encodes to a frame that decodes to itself");
 }
 
-// The payload decoders the host driver applies to an amplifier's frames, and the one the
-// amplifier applies to SET_CURRENTS (all in the same library, all from the wire).
+// The payload decoders the host driver applies to an amplifier's frames, and the ones the
+// amplifier applies to SET_CURRENTS and SET_WAVEFORM (all in the same library, all from the
+// wire).
 void checkPayload(const Frame& frame) {
     const std::span<const std::uint8_t> p(frame.payload);
     if (const auto hello = decodeHelloInfo(p)) {
@@ -100,6 +101,12 @@ void checkPayload(const Frame& frame) {
     }
     if (const auto currents = decodeCurrents(p))
         check(encodeCurrents(*currents) == frame.payload, "SET_CURRENTS re-encode to their bytes");
+    if (const auto waveform = decodeWaveformInfo(p)) {
+        const auto again = encodeWaveformInfo(*waveform);
+        check(again && *again == frame.payload, "a SET_WAVEFORM re-encodes to its bytes");
+        for (const WaveformCoil& c : waveform->coils)
+            check(waveformPeak_mA(c) >= 0.0, "a waveform's peak is a magnitude");
+    }
     static_cast<void>(toString(frame.type));
 }
 

@@ -111,4 +111,23 @@ TEST(PortableWaveformGenerator, ANewWaveformContinuesThePhaseAStartBeginsAtZero)
     EXPECT_DOUBLE_EQ(g.current_A(0), 1.0);
 }
 
+TEST(PortableWaveformGenerator, AStepOfMoreThanATurnWrapsWholeTurnsEitherWay) {
+    portable::WaveformGenerator g;
+    g.play(oneCoil(100000, {0, 1000, 0}));  // 100 Hz
+    g.advance(0);
+    g.advance(12500);  // 1.25 turns
+    EXPECT_EQ(g.phaseUnits(), 250000000);
+    g.advance(20000);  // 2 turns
+    EXPECT_EQ(g.phaseUnits(), 250000000);
+    g.advance(std::int64_t{1} << 40);  // beyond the longest step: as 1000 s, whole turns
+    EXPECT_EQ(g.phaseUnits(), 250000000);
+    g.play(oneCoil(-100000, {0, 1000, 0}));
+    g.advance(13500);  // -1.35 turns from 0.25
+    EXPECT_EQ(g.phaseUnits(), 900000000);
+    g.play(oneCoil(2147483647, {0, 1000, 0}));  // the largest frequency for the longest step
+    g.advance(std::int64_t{1} << 40);
+    EXPECT_GE(g.phaseUnits(), 0);
+    EXPECT_LT(g.phaseUnits(), 1000000000);
+}
+
 }  // namespace

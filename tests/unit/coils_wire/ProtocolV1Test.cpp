@@ -206,12 +206,14 @@ TEST(ProtocolV1, AWaveformTermBeyondInt24IsRefusedNotClipped) {
     WaveformInfo w = goldenWaveform();
     w.coils[2].sin_mA = kWaveformTermMax_mA + 1;
     EXPECT_FALSE(encodeWaveformInfo(w).has_value());
-    w.coils[2].sin_mA = -kWaveformTermMax_mA - 1;
+    w.coils[2].sin_mA = kWaveformTermMin_mA - 1;
     EXPECT_FALSE(encodeWaveformInfo(w).has_value());
-    w.coils[2].sin_mA = -kWaveformTermMax_mA;
+    // Every int24 goes through and comes back, -2^23 included (what any 58 bytes decode to
+    // re-encodes to them).
+    w.coils[2].sin_mA = kWaveformTermMin_mA;
     const auto p = encodeWaveformInfo(w);
     ASSERT_TRUE(p.has_value());
-    EXPECT_EQ(decodeWaveformInfo(*p)->coils[2].sin_mA, -kWaveformTermMax_mA);
+    EXPECT_EQ(decodeWaveformInfo(*p)->coils[2].sin_mA, -8388608);
     EXPECT_FALSE(decodeWaveformInfo(std::span(p->data(), p->size() - 1)).has_value());
 }
 

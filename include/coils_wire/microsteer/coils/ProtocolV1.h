@@ -113,6 +113,7 @@ struct WaveformInfo {  // 58 bytes: f i32 mHz, then per coil bias, cos, sin as i
 };
 inline constexpr std::size_t kWaveformInfoSize = 58;
 // Each term crosses the wire as a signed 24-bit integer.
+inline constexpr std::int32_t kWaveformTermMin_mA = -8388608;
 inline constexpr std::int32_t kWaveformTermMax_mA = 8388607;
 
 struct AckInfo {
@@ -131,8 +132,8 @@ std::vector<std::uint8_t> encodeCurrents(const Milliamps6& currents_mA);
 std::optional<Milliamps6> decodeCurrents(std::span<const std::uint8_t> payload);
 std::vector<std::uint8_t> encodeStatusInfo(const StatusInfo& info);
 std::optional<StatusInfo> decodeStatusInfo(std::span<const std::uint8_t> payload);
-// Empty when a term is outside ±kWaveformTermMax_mA (nothing is clipped: that would turn the
-// field).
+// Empty when a term is outside [kWaveformTermMin_mA, kWaveformTermMax_mA] (nothing is
+// clipped: that would turn the field).
 std::optional<std::vector<std::uint8_t>> encodeWaveformInfo(const WaveformInfo& info);
 std::optional<WaveformInfo> decodeWaveformInfo(std::span<const std::uint8_t> payload);
 // A frequency on the wire: nearest millihertz, saturated to int32, NaN as 0.
