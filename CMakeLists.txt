@@ -49,6 +49,8 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBUSB REQUIRED IMPORTED_TARGET libusb-1.0)
 pkg_check_modules(ARAVIS REQUIRED IMPORTED_TARGET aravis-0.8)
+# The gamepad (src/input); here so that tests, which attach virtual pads, can link it too.
+pkg_check_modules(SDL2 REQUIRED IMPORTED_TARGET sdl2)
 
 configure_file(cmake/Version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/microsteer/core/Version.h)
 
@@ -62,6 +64,7 @@ add_subdirectory(src/sim)
 add_subdirectory(src/record)
 add_subdirectory(src/amplifier)
 add_subdirectory(src/pipeline)
+add_subdirectory(src/input)
 add_subdirectory(src/cli)
 add_subdirectory(src/emulator)
 

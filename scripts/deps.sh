@@ -22,6 +22,9 @@ packages=(
   # its capture time (cv::VideoWriter has no timestamps), flushed per frame so a kill -9
   # leaves a playable file; Debian's libavcodec has libx264, ffv1 and mjpeg
   libavformat-dev libavcodec-dev libavutil-dev libswscale-dev
+  # the gamepad (src/input): SDL2's game-controller subsystem, polled without a window; its
+  # virtual joysticks let the tests run a pad on a machine with no /dev/input (SDL >= 2.24)
+  libsdl2-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # a display for the GUI smoke test and screenshots, and fonts so text renders (the xcb

@@ -12,7 +12,7 @@ build=${1:-$root/build}
 out=$root/docs/images
 app=$build/ui/microsteer
 for exe in "$app" "$build/tests/gui/gui_window_truth" "$build/tests/gui/gui_closed_loop_window" \
-  "$build/tests/gui/gui_field_modes"; do
+  "$build/tests/gui/gui_field_modes" "$build/tests/gui/gui_gamepad"; do
   [[ -x $exe ]] || { echo "screenshots: $exe is not built (ninja -C $build)" >&2; exit 1; }
 done
 mkdir -p "$out"
@@ -29,6 +29,8 @@ display "$app" --source file:/nonexistent/microsteer/run.avi \
 MICROSTEER_SCREENSHOTS=$out display "$build/tests/gui/gui_window_truth" -silent
 # The Control dock's field modes (manual compass, rolling, a loaded script), on a fake loop.
 MICROSTEER_SCREENSHOTS=$out display "$build/tests/gui/gui_field_modes" -silent
+# The Control dock in manual mode with a (virtual) gamepad's stick pointing the field.
+MICROSTEER_SCREENSHOTS=$out display "$build/tests/gui/gui_gamepad" -silent
 # Clicking the fast-running simulated robot through a real X server can miss: try up to 3 times.
 for attempt in 1 2 3; do
   MICROSTEER_SCREENSHOTS=$out display "$build/tests/gui/gui_closed_loop_window" -silent \

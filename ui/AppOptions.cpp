@@ -13,6 +13,8 @@ const char* appUsage() {
            "  --config FILE      session settings JSON (Session > Export writes one)\n"
            "  --screenshot FILE  save a PNG of the main window after --quit-after seconds\n"
            "  --quit-after S     close the window after S seconds (default with --screenshot: 3)\n"
+           "  --no-gamepad       do not use a gamepad (default: polled through SDL2; none\n"
+           "                     attached is only a status line)\n"
            "  --help             this text\n";
 }
 
@@ -28,6 +30,8 @@ AppOptions parseAppOptions(const std::vector<std::string>& args) {
         };
         if (flag == "--help" || flag == "-h") {
             o.help = true;
+        } else if (flag == "--no-gamepad") {
+            o.gamepad = false;
         } else if (flag == "--source") {
             o.source = value();
         } else if (flag == "--coils") {

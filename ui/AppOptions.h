@@ -15,6 +15,7 @@ struct AppOptions {
     std::optional<std::string> config;  // a settings JSON (the CLI's --config)
     std::optional<std::string> screenshot;
     std::optional<double> quit_after_s;
+    bool gamepad{true};  // --no-gamepad: no SDL at all this session
     bool help{false};
 };
 

@@ -29,6 +29,8 @@ add_library(microsteer_ui STATIC
   FieldModeBox.h
   FrameImage.cpp
   FrameImage.h
+  GamepadControl.cpp
+  GamepadControl.h
   LoopPort.h
   LoopStatus.cpp
   LoopStatus.h
@@ -72,7 +74,7 @@ add_library(microsteer_ui STATIC
 )
 set_target_properties(microsteer_ui PROPERTIES AUTOMOC ON)
 target_include_directories(microsteer_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(microsteer_ui PUBLIC microsteer_pipeline Qt6::Widgets Qt6::Svg)
+target_link_libraries(microsteer_ui PUBLIC microsteer_pipeline microsteer_input Qt6::Widgets Qt6::Svg)
 microsteer_target_defaults(microsteer_ui)
 
 add_executable(microsteer main.cpp)

@@ -129,6 +129,11 @@ ControlPanel::ControlPanel(LoopPort& loop, QWidget* parent)
     readiness_->setWordWrap(true);
     readiness_->setToolTip(tr("What Arm needs that is still missing, or that the field is on"));
     layout->addWidget(readiness_);
+    gamepad_ = new QLabel(this);
+    gamepad_->setObjectName("gamepadStatus");
+    gamepad_->setWordWrap(true);
+    gamepad_->hide();
+    layout->addWidget(gamepad_);
     layout->addStretch(1);
     connect(arm, &QPushButton::clicked, this, &ControlPanel::armRequested);
     connect(disarm, &QPushButton::clicked, this, &ControlPanel::disarmRequested);
@@ -182,6 +187,13 @@ control::ControllerSettings ControlPanel::settings() const {
 void ControlPanel::showReadiness(const QString& text) {
     if (readiness_->text() != text)
         readiness_->setText(text);
+}
+
+void ControlPanel::showGamepad(const QString& text, const QString& tooltip) {
+    if (gamepad_->text() != text)
+        gamepad_->setText(text);
+    gamepad_->setToolTip(tooltip);
+    gamepad_->show();
 }
 
 void ControlPanel::apply() {

@@ -29,6 +29,8 @@ class ControlPanel : public QWidget {
     // The line under Arm: what Arm needs that is missing, or that it is armed (the window
     // derives it from the snapshot; a refused Arm says the same on the status bar).
     void showReadiness(const QString& text);
+    // The gamepad's status line under it (hidden until the window starts a gamepad).
+    void showGamepad(const QString& text, const QString& tooltip);
     // The field mode selector and its parameters (manual compass, rolling, scripts).
     class FieldModeBox& fieldModes() {
         return *field_modes_;
@@ -59,6 +61,7 @@ class ControlPanel : public QWidget {
     QComboBox* end_of_path_{nullptr};
     QCheckBox* planner_{nullptr};
     QLabel* readiness_{nullptr};
+    QLabel* gamepad_{nullptr};
     class FieldModeBox* field_modes_{nullptr};
 };
 

@@ -10,6 +10,8 @@
 #include <QStackedWidget>
 #include <QVBoxLayout>
 
+#include <cmath>
+
 #include "CompassWidget.h"
 
 namespace microsteer::ui {
@@ -170,6 +172,18 @@ pipeline::FieldModeSettings FieldModeBox::settings() const {
     s.rolling_gamma_deg = gamma_deg_->value();
     s.rolling_psi_deg = psi_deg_->value();
     return s;
+}
+
+bool FieldModeBox::manualMode() const {
+    return static_cast<FieldMode>(mode_->currentData().toInt()) == FieldMode::Manual;
+}
+
+bool FieldModeBox::pointManualField(double direction_deg) {
+    if (!manualMode() || !std::isfinite(direction_deg))
+        return false;
+    compass_->setDirection(direction_deg);
+    apply();
+    return true;
 }
 
 void FieldModeBox::updatePages() {

@@ -33,6 +33,11 @@ class FieldModeBox : public QWidget {
     // on the panel when it does not. (The Open button asks for the file, then calls this.)
     bool loadScript(const QString& path);
     bool hasScript() const { return script_ != nullptr; }
+    bool manualMode() const;
+    // In manual mode: points the field there (counter-clockwise from +x, y up) as a turn of
+    // the compass does: the compass shows it and the loop gets it. False in any other mode
+    // (nothing changes).
+    bool pointManualField(double direction_deg);
 
   private:
     void apply();

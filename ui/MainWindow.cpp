@@ -24,8 +24,9 @@
 #include "ControlPanel.h"
 #include "CurrentBars.h"
 #include "EventLogView.h"
-#include "FrameCalibrationControl.h"
 #include "FieldModeBox.h"
+#include "FrameCalibrationControl.h"
+#include "GamepadControl.h"
 #include "LastSession.h"
 #include "PlotsPanel.h"
 #include "RecordControl.h"
@@ -656,6 +657,17 @@ bool MainWindow::requestArm() {
                              4000);
     updateBanner();
     return true;
+}
+
+void MainWindow::startGamepad(input::GamepadOptions options) {
+    if (gamepad_)
+        return;
+    gamepad_ = new GamepadControl(control_->fieldModes(),
+                                  {arm_action_, disarm_action_, stop_action_}, this, options);
+    connect(gamepad_, &GamepadControl::statusChanged, this, [this](const QString& text) {
+        control_->showGamepad(text, GamepadControl::mapping());
+    });
+    control_->showGamepad(gamepad_->statusText(), GamepadControl::mapping());
 }
 
 void MainWindow::updateBanner() {

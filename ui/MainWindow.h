@@ -16,6 +16,7 @@
 #include "LoopStatus.h"
 #include "SnapshotScene.h"
 #include "microsteer/core/OverlayScene.h"
+#include "microsteer/input/Gamepad.h"
 
 class QLabel;
 class QTimer;
@@ -36,6 +37,7 @@ class RecordControl;
 class SourcePanel;
 class CoilsPanel;
 class EventLogView;
+class GamepadControl;
 
 // Fills the overlay scene for a snapshot (buildSnapshotScene in the app; tests may pass none).
 using SceneBuilder =
@@ -77,6 +79,10 @@ class MainWindow : public QMainWindow {
     // Arm as the toolbar does: refused (with the reason on the status bar and in the Control
     // panel) without a robot or a target; returns whether Arm was sent to the loop.
     bool requestArm();
+    // Starts polling a gamepad (GamepadControl: stick, Arm, STOP, Disarm), with its status line
+    // in the Control panel. Once; the app does it unless --no-gamepad (tests choose).
+    void startGamepad(input::GamepadOptions options = {});
+    GamepadControl* gamepad() const { return gamepad_; }
 
   signals:
     void closed();
@@ -158,6 +164,7 @@ class MainWindow : public QMainWindow {
     RecordControl* record_{nullptr};
     SourcePanel* source_{nullptr};
     CoilsPanel* coils_{nullptr};
+    GamepadControl* gamepad_{nullptr};
     std::vector<QDockWidget*> docks_;
 };
 

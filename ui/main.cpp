@@ -82,6 +82,9 @@ int main(int argc, char** argv) {
                      [](const QString& message) {
                          std::cerr << "microsteer: " << message.toStdString() << "\n";
                      });
+    // A gamepad is optional: none attached, or SDL not starting, is a line in the Control panel.
+    if (options.gamepad)
+        session.window->startGamepad();
     int status = 0;
     {
         ui::MainWindow& window = *session.window;

@@ -44,4 +44,8 @@ if(XVFB_RUN)
             ${CMAKE_CURRENT_BINARY_DIR}/smoke)
   set_tests_properties(gui_smoke_xvfb PROPERTIES LABELS gui TIMEOUT 60)
 endif()
+# The gamepad on SDL's virtual joysticks (no /dev/input needed); links SDL2 to attach them.
+microsteer_add_qtest(gui_gamepad SOURCES GamepadWindowTest.cpp FakeLoop.h
+  LIBS opencv_imgproc PkgConfig::SDL2)
+target_include_directories(gui_gamepad PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 microsteer_add_qtest(gui_frame_calibration SOURCES FrameCalibrationWindowTest.cpp TIMEOUT 300)

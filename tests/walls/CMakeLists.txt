@@ -52,3 +52,14 @@ microsteer_wall_probe(amplifier_cannot_see_the_transports PART microsteer_amplif
 microsteer_wall_probe(coil_model_cannot_see_the_driver PART microsteer_coils_model
   INCLUDE microsteer/coils/AmplifierDriver.h)
 microsteer_wall_probe(pipeline_cannot_see_the_ui PART microsteer_pipeline INCLUDE MainWindow.h)
+
+# The gamepad part links SDL2 only, privately: nothing but input itself sees SDL, the GUI
+# reaches the gamepad through input's own headers, and the loop never sees a gamepad.
+microsteer_wall_probe(input_cannot_see_core PART microsteer_input INCLUDE microsteer/core/Angles.h)
+microsteer_wall_probe(pipeline_cannot_see_the_gamepad PART microsteer_pipeline
+  INCLUDE microsteer/input/Gamepad.h)
+if(MICROSTEER_BUILD_GUI)
+  microsteer_wall_probe(ui_sees_the_gamepad PART microsteer_ui
+    INCLUDE microsteer/input/Gamepad.h ALLOWED)
+  microsteer_wall_probe(ui_cannot_see_sdl PART microsteer_ui INCLUDE SDL.h)
+endif()
