@@ -132,6 +132,7 @@ ControlPanel::ControlPanel(LoopPort& loop, QWidget* parent)
     gamepad_ = new QLabel(this);
     gamepad_->setObjectName("gamepadStatus");
     gamepad_->setWordWrap(true);
+    gamepad_->setToolTip(tr("The gamepad the window uses, and what its stick does now"));
     gamepad_->hide();
     layout->addWidget(gamepad_);
     layout->addStretch(1);

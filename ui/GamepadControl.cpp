@@ -62,9 +62,11 @@ void GamepadControl::poll() {
             field_.pointManualField(deg);
     }
     const QString text = describe();
-    if (text != status_) {
+    const QString device = QString::fromStdString(input::describeGamepad(reading_));
+    if (text != status_ || device != device_) {
         status_ = text;
-        emit statusChanged(status_);
+        device_ = device;
+        emit statusChanged(status_, device_);
     }
 }
 

@@ -9,7 +9,7 @@
 //     mode; east (Xbox B) = the STOP action (Space), in every mode and from any attached pad.
 //     A STOP in the same poll as an Arm wins: the Arm is dropped.
 // A missing pad, a pad unplugged, or SDL not starting at all is a status line
-// (statusChanged), never an error strip or a dialog.
+// (statusChanged: the Control panel's and the status bar's), never an error strip or a dialog.
 
 #include <QObject>
 #include <QString>
@@ -39,12 +39,15 @@ class GamepadControl : public QObject {
     // One poll (the timer calls it; tests may too).
     void poll();
     const input::GamepadReading& reading() const { return reading_; }
+    // The Control panel's line (with what the stick does now) and the status bar's short one
+    // (which pad, or none).
     const QString& statusText() const { return status_; }
+    const QString& deviceText() const { return device_; }
     // What each control does, for the status line's tooltip.
     static QString mapping();
 
   signals:
-    void statusChanged(const QString& text);
+    void statusChanged(const QString& status_text, const QString& device_text);
 
   private:
     QString describe() const;
@@ -54,6 +57,7 @@ class GamepadControl : public QObject {
     input::Gamepad gamepad_;
     input::GamepadReading reading_;
     QString status_;
+    QString device_;
     QTimer* timer_{nullptr};
 };
 

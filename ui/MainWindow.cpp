@@ -664,10 +664,18 @@ void MainWindow::startGamepad(input::GamepadOptions options) {
         return;
     gamepad_ = new GamepadControl(control_->fieldModes(),
                                   {arm_action_, disarm_action_, stop_action_}, this, options);
-    connect(gamepad_, &GamepadControl::statusChanged, this, [this](const QString& text) {
-        control_->showGamepad(text, GamepadControl::mapping());
-    });
-    control_->showGamepad(gamepad_->statusText(), GamepadControl::mapping());
+    // Both lines: the status bar's is always in sight, the Control panel's (which may be
+    // scrolled away) says what the stick does.
+    gamepad_label_ = new QLabel(this);
+    gamepad_label_->setObjectName("gamepadLabel");
+    gamepad_label_->setToolTip(GamepadControl::mapping());
+    statusBar()->insertPermanentWidget(0, gamepad_label_);
+    const auto show = [this](const QString& status_text, const QString& device_text) {
+        control_->showGamepad(status_text, GamepadControl::mapping());
+        setTextIfChanged(gamepad_label_, device_text);
+    };
+    connect(gamepad_, &GamepadControl::statusChanged, this, show);
+    show(gamepad_->statusText(), gamepad_->deviceText());
 }
 
 void MainWindow::updateBanner() {

@@ -150,6 +150,7 @@ class MainWindow : public QMainWindow {
     QLabel* fps_label_{nullptr};
     QLabel* cursor_label_{nullptr};
     QLabel* state_label_{nullptr};
+    QLabel* gamepad_label_{nullptr};
     QLabel* source_label_{nullptr};
     QLabel* progress_label_{nullptr};
     QPushButton* cancel_button_{nullptr};

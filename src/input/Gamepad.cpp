@@ -34,6 +34,8 @@ struct Gamepad::State {
     // permission would otherwise be tried 60 times a second), with SDL's reason.
     std::vector<SDL_JoystickID> refused;
     std::string refused_error;
+    // Joysticks without a controller mapping (ignored), until they are detached.
+    std::vector<SDL_JoystickID> unmapped;
 
     void takeEvents(ButtonPresses& presses);
     void reconcile(GamepadReading& reading);
@@ -90,6 +92,9 @@ void Gamepad::State::reconcile(GamepadReading& reading) {
     std::erase_if(open, [](const OpenController& c) {
         return !SDL_GameControllerGetAttached(c.handle.get());
     });
+    const auto has = [](const std::vector<SDL_JoystickID>& ids, SDL_JoystickID id) {
+        return std::find(ids.begin(), ids.end(), id) != ids.end();
+    };
     const int count = SDL_NumJoysticks();
     std::vector<SDL_JoystickID> present;
     for (int index = 0; index < count; ++index) {
@@ -97,15 +102,16 @@ void Gamepad::State::reconcile(GamepadReading& reading) {
         if (id < 0)
             continue;
         present.push_back(id);
+        // Each device is looked at once: SDL_IsGameController searches its mapping database
+        // (about 0.1 ms a device, measured), too much for every poll of the GUI thread.
+        const bool opened = std::any_of(open.begin(), open.end(),
+                                        [id](const OpenController& c) { return c.id == id; });
+        if (opened || has(refused, id) || has(unmapped, id))
+            continue;
         if (!SDL_IsGameController(index)) {
-            ++reading.unmapped_joysticks;
+            unmapped.push_back(id);
             continue;
         }
-        const bool known = std::any_of(open.begin(), open.end(),
-                                       [id](const OpenController& c) { return c.id == id; }) ||
-                           std::find(refused.begin(), refused.end(), id) != refused.end();
-        if (known)
-            continue;
         ControllerHandle handle(SDL_GameControllerOpen(index));
         if (handle) {
             open.push_back(OpenController{id, std::move(handle)});
@@ -115,9 +121,10 @@ void Gamepad::State::reconcile(GamepadReading& reading) {
             SDL_ClearError();
         }
     }
-    std::erase_if(refused, [&present](SDL_JoystickID id) {
-        return std::find(present.begin(), present.end(), id) == present.end();
-    });
+    const auto gone = [&](SDL_JoystickID id) { return !has(present, id); };
+    std::erase_if(refused, gone);
+    std::erase_if(unmapped, gone);
+    reading.unmapped_joysticks = static_cast<int>(unmapped.size());
     reading.refused_controllers = static_cast<int>(refused.size());
     if (!refused.empty())
         reading.refused_error = refused_error;

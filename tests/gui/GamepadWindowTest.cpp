@@ -81,10 +81,14 @@ class GamepadWindowTest : public QObject {
 
     void withoutAPadTheLineSaysSoAndNothingElseHappens() {
         QVERIFY(!statusLine()->isVisible());  // no gamepad started: no line
+        QVERIFY(window_->findChild<QLabel*>("gamepadLabel") == nullptr);
         window_->startGamepad();
         QVERIFY(statusLine()->isVisible());
         QCOMPARE(statusLine()->text(), QString("Gamepad: none"));
         QVERIFY(statusLine()->toolTip().contains("B (east) = STOP"));
+        auto* bar_line = window_->findChild<QLabel*>("gamepadLabel");
+        QVERIFY(bar_line && bar_line->isVisible());
+        QCOMPARE(bar_line->text(), QString("Gamepad: none"));
         window_->gamepad()->poll();
         window_->refresh();
         QVERIFY(!banner()->isVisible());
@@ -121,6 +125,8 @@ class GamepadWindowTest : public QObject {
         QCOMPARE(loop_->session.field.mode, pipeline::FieldMode::Manual);
         QCOMPARE(loop_->session.field.manual_magnitude_mT, 1.5);  // the box's, not the stick's
         QTRY_VERIFY_WITH_TIMEOUT(statusLine()->text().contains("stick → 90°"), kTimeout_ms);
+        QCOMPARE(window_->findChild<QLabel*>("gamepadLabel")->text(),
+                 QString("Gamepad: Virtual test pad"));
         saveFieldPart("control-gamepad.png");
 
         tilt(pad, -135.0);
@@ -154,6 +160,8 @@ class GamepadWindowTest : public QObject {
         // Unplugged: a status line, nothing else.
         pad.detach();
         QTRY_COMPARE_WITH_TIMEOUT(statusLine()->text(), QString("Gamepad: none"), kTimeout_ms);
+        QCOMPARE(window_->findChild<QLabel*>("gamepadLabel")->text(), QString("Gamepad: none"));
+        QVERIFY(banner()->text().startsWith("EMERGENCY STOP"));  // still the STOP, no error
         QCOMPARE(loop_->emergency_stop_count, 1);
         QCOMPARE(loop_->session.field.manual_direction_deg, -135.0);
     }
