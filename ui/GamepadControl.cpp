@@ -12,7 +12,7 @@ namespace microsteer::ui {
 namespace {
 
 // As the window's own refresh: the display rarely shows more, and a button press waits at most
-// this long (the toolbar's STOP and Space are as fast).
+// one period before it acts (a poll costs about 3 us: docs/architecture.md).
 constexpr int kPollPeriod_ms = 16;
 
 // Whole degrees in (-180, 180], as the compass shows them (no "-0", no "-180").
