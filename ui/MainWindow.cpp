@@ -24,8 +24,9 @@
 #include "ControlPanel.h"
 #include "CurrentBars.h"
 #include "EventLogView.h"
-#include "FrameCalibrationControl.h"
 #include "FieldModeBox.h"
+#include "FrameCalibrationControl.h"
+#include "GamepadControl.h"
 #include "LastSession.h"
 #include "PlotsPanel.h"
 #include "RecordControl.h"
@@ -656,6 +657,25 @@ bool MainWindow::requestArm() {
                              4000);
     updateBanner();
     return true;
+}
+
+void MainWindow::startGamepad(input::GamepadOptions options) {
+    if (gamepad_)
+        return;
+    gamepad_ = new GamepadControl(control_->fieldModes(),
+                                  {arm_action_, disarm_action_, stop_action_}, this, options);
+    // Both lines: the status bar's is always in sight, the Control panel's (which may be
+    // scrolled away) says what the stick does.
+    gamepad_label_ = new QLabel(this);
+    gamepad_label_->setObjectName("gamepadLabel");
+    gamepad_label_->setToolTip(GamepadControl::mapping());
+    statusBar()->insertPermanentWidget(0, gamepad_label_);
+    const auto show = [this](const QString& status_text, const QString& device_text) {
+        control_->showGamepad(status_text, GamepadControl::mapping());
+        setTextIfChanged(gamepad_label_, device_text);
+    };
+    connect(gamepad_, &GamepadControl::statusChanged, this, show);
+    show(gamepad_->statusText(), gamepad_->deviceText());
 }
 
 void MainWindow::updateBanner() {
