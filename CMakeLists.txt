@@ -51,6 +51,10 @@ pkg_check_modules(LIBUSB REQUIRED IMPORTED_TARGET libusb-1.0)
 pkg_check_modules(ARAVIS REQUIRED IMPORTED_TARGET aravis-0.8)
 # The gamepad (src/input); here so that tests, which attach virtual pads, can link it too.
 pkg_check_modules(SDL2 REQUIRED IMPORTED_TARGET sdl2)
+# microsteer-cli's front end reads PNG and TIFF itself, so that it starts without OpenCV's
+# codec libraries (src/cli/PngTiffReader.h).
+find_package(PNG REQUIRED)
+find_package(TIFF 4.5 REQUIRED)
 
 configure_file(cmake/Version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/microsteer/core/Version.h)
 

@@ -25,6 +25,9 @@ packages=(
   # the gamepad (src/input): SDL2's game-controller subsystem, polled without a window; its
   # virtual joysticks let the tests run a pad on a machine with no /dev/input (SDL >= 2.24)
   libsdl2-dev
+  # microsteer-cli's front end decodes PNG and TIFF itself (libtiff >= 4.5 for per-file error
+  # handlers), so that a batch of `detect` calls does not load OpenCV's codec libraries each
+  libpng-dev libtiff-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # a display for the GUI smoke test and screenshots, and fonts so text renders (the xcb

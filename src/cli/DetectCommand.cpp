@@ -1,7 +1,7 @@
-// microsteer-cli detect: runs the blob detector (and optionally the linker) over a video file,
-// an image sequence, a folder of images, a list of images or a microsteer recording, and writes
-// one CSV row per detection. --auto estimates the settings from the first frame and prints the
-// flags it chose; --polarity auto says which polarity it decided.
+// microsteer-cli detect: runs the blob detector (and optionally the linker) over the frames an
+// opener gives (DetectCommand.h), and writes one CSV row per detection. --auto estimates the
+// settings from the first frame and prints the flags it chose; --polarity auto says which
+// polarity it decided.
 
 #include <opencv2/core.hpp>
 
@@ -17,10 +17,7 @@
 #include <vector>
 
 #include "ArgParser.h"
-#include "Commands.h"
-#include "FrameReader.h"
-#include "RecordingInput.h"
-#include "microsteer/record/ReplaySource.h"
+#include "DetectCommand.h"
 #include "microsteer/vision/BlobDetector.h"
 #include "microsteer/vision/MultiObjectTracker.h"
 #include "microsteer/vision/SettingsEstimator.h"
@@ -147,74 +144,6 @@ const char* polarityName(Polarity p) {
     return p == Polarity::Dark ? "dark" : p == Polarity::Bright ? "bright" : "auto";
 }
 
-// Where the frames come from: a recording (raw, or annotated with its overlay masked) or
-// anything FrameReader reads.
-class DetectInput {
-  public:
-    DetectInput(const std::vector<std::string>& inputs, std::ostream& out) {
-        if (inputs.size() == 1) {
-            if (auto recording = findRecording(inputs[0])) {
-                if (!*recording)
-                    throw std::runtime_error(recording->error().message);
-                recording_ = recording->value();
-                out << recording_->description << "\n";
-                if (recording_->raw) {
-                    auto replay = record::ReplaySource::open(recording_->sidecar);
-                    if (!replay)
-                        throw std::runtime_error(replay.error().message);
-                    replay_ = std::move(replay.value());
-                } else {
-                    reader_.emplace(std::vector<std::string>{recording_->video.string()});
-                }
-                return;
-            }
-        }
-        reader_.emplace(inputs);
-    }
-
-    bool next(cv::Mat& image, double& time_s) {
-        if (replay_) {
-            Result<camera::FramePtr> f = replay_->grab(std::chrono::milliseconds(1000));
-            if (!f) {
-                if (f.error().category == ErrorCategory::EndOfStream)
-                    return false;
-                throw std::runtime_error(f.error().message);
-            }
-            image = f.value()->image;
-            time_s = f.value()->source_time_s;
-            return true;
-        }
-        if (!reader_->next(image, time_s))
-            return false;
-        if (recording_ && !recording_->masked_px.empty()) {
-            image = image.clone();
-            maskRegions(image, recording_->masked_px);
-        }
-        return true;
-    }
-
-    // Detections of the masked regions' edges are not objects.
-    void dropMasked(std::vector<Detection>& dets, double radius_px) const {
-        if (!recording_ || recording_->masked_px.empty())
-            return;
-        std::erase_if(dets, [&](const Detection& d) {
-            for (const cv::Rect& r : recording_->masked_px) {
-                if (d.position_px.x > r.x - radius_px &&
-                    d.position_px.x < r.x + r.width + radius_px &&
-                    d.position_px.y > r.y - radius_px &&
-                    d.position_px.y < r.y + r.height + radius_px)
-                    return true;
-            }
-            return false;
-        });
-    }
-
-  private:
-    std::optional<RecordingVideo> recording_;
-    std::unique_ptr<record::ReplaySource> replay_;
-    std::optional<FrameReader> reader_;
-};
-
 // Prints what --polarity auto decided: on the first frame, and whenever it changes.
 class PolarityReport {
   public:
@@ -270,7 +199,7 @@ DetectorSettings automaticSettings(const ArgParser& p, const cv::Mat& first, std
     return s;
 }
 
-int detectFrames(DetectRun& run, DetectInput& input, const ArgParser& p, std::ostream& out,
+int detectFrames(DetectRun& run, DetectFrames& input, const ArgParser& p, std::ostream& out,
                  std::ostream& err) {
     std::ofstream csv(run.out_path);
     if (!csv) {
@@ -335,7 +264,8 @@ int detectFrames(DetectRun& run, DetectInput& input, const ArgParser& p, std::os
 
 }  // namespace
 
-int detectCommand(const CommandArgs& args, std::ostream& out, std::ostream& err) {
+int detectWith(const CommandArgs& args, std::ostream& out, std::ostream& err,
+               const DetectFramesOpener& open) {
     ArgParser p("detect", "find (and optionally link) the particles in a video or image sequence");
     declareOptions(p);
     if (!p.parse(args, out))
@@ -356,8 +286,10 @@ int detectCommand(const CommandArgs& args, std::ostream& out, std::ostream& err)
 
     std::vector<std::string> inputs{p.get("INPUT")};
     inputs.insert(inputs.end(), p.rest().begin(), p.rest().end());
-    DetectInput input(inputs, out);
-    return detectFrames(run, input, p, out, err);
+    std::unique_ptr<DetectFrames> input = open(inputs, out);
+    if (!input)
+        throw NeedsFullCli();
+    return detectFrames(run, *input, p, out, err);
 }
 
 }  // namespace microsteer::cli

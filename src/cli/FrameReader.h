@@ -1,13 +1,16 @@
 #pragma once
 // One frame after another from a video file, a printf-style image pattern, a folder of images
-// or a list of image files (microsteer-cli detect's INPUT); a multi-page TIFF gives one frame
-// per page.
+// or a list of image files (microsteer-cli detect's INPUT), in any format OpenCV reads; a
+// multi-page TIFF gives one frame per page.
 
 #include <opencv2/core/mat.hpp>
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include "ImageSequenceReader.h"
 
 namespace cv {
 class VideoCapture;
@@ -27,10 +30,7 @@ class FrameReader {
     bool next(cv::Mat& image, double& time_s);
 
   private:
-    std::vector<std::string> files_;
-    std::size_t file_{0};
-    std::vector<cv::Mat> pages_;  // of the current file
-    std::size_t page_{0};
+    std::optional<ImageSequenceReader> images_;
     std::unique_ptr<cv::VideoCapture> video_;
     double fps_{0.0};
     std::size_t index_{0};

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <fstream>
 
+#include "RecordingSidecar.h"
 #include "microsteer/camera/Frame.h"
 #include "microsteer/pipeline/LoopSnapshot.h"
 #include "microsteer/pipeline/OverlayBuilder.h"
@@ -18,26 +19,6 @@ namespace microsteer::cli {
 namespace {
 
 namespace fs = std::filesystem;
-
-// <stem>-raw.avi, <stem>-annotated.mkv, <stem>.json or <stem> → <stem>.json, when it exists.
-std::optional<fs::path> sidecarOf(const fs::path& input) {
-    std::string s = input.string();
-    if (input.extension() == ".json")
-        return fs::exists(input) ? std::optional<fs::path>(input) : std::nullopt;
-    for (const char* tail : {"-raw", "-annotated"}) {
-        const std::string stem = input.parent_path() / input.stem();
-        const std::string t(tail);
-        if (stem.size() > t.size() && stem.compare(stem.size() - t.size(), t.size(), t) == 0) {
-            fs::path json = stem.substr(0, stem.size() - t.size()) + ".json";
-            if (fs::exists(json))
-                return json;
-        }
-    }
-    fs::path json = s + ".json";
-    if (fs::exists(json))
-        return json;
-    return std::nullopt;
-}
 
 // The video file the sidecar lists with this tail ("-raw" or "-annotated"), if it exists.
 std::optional<fs::path> listedVideo(const nlohmann::json& sidecar, const fs::path& folder,
@@ -101,7 +82,7 @@ std::vector<cv::Rect> fixedOverlay(cv::Size size, double um_per_px) {
 }  // namespace
 
 std::optional<Result<RecordingVideo>> findRecording(const fs::path& input) {
-    const std::optional<fs::path> sidecar_path = sidecarOf(input);
+    const std::optional<fs::path> sidecar_path = recordingSidecarOf(input);
     if (!sidecar_path)
         return std::nullopt;
     std::ifstream in(*sidecar_path);

@@ -1,81 +1,56 @@
-// microsteer-cli: the headless front end of the same pipeline the desktop app drives.
+// microsteer-cli-full: every command of microsteer-cli, the headless front end of the same
+// pipeline the desktop app drives, reading every input format. microsteer-cli (FrontMain.cpp)
+// starts this for everything it does not do itself.
 
 #include <array>
-#include <exception>
 #include <iostream>
+#include <optional>
 #include <string_view>
 
-#include "ArgParser.h"
+#include "CommandList.h"
 #include "Commands.h"
 
 namespace {
 
 using microsteer::cli::CommandArgs;
 
-struct Command {
+struct CommandFunction {
     std::string_view name;
-    std::string_view summary;
     int (*run)(const CommandArgs& args, std::ostream& out, std::ostream& err);
 };
 
-// Add a line here for every command of Commands.h.
-constexpr std::array<Command, 9> kCommands{{
-    {"detect", "find and link particles in a video or image sequence (CSV out)",
-     microsteer::cli::detectCommand},
-    {"run", "run the closed loop headless on a source and coils; print statistics",
-     microsteer::cli::runCommand},
-    {"trials", "closed-loop trials in the simulated world, summarised in one table",
-     microsteer::cli::trialsCommand},
-    {"calibrate-coils", "fit the coil actuation matrix from Hall-probe measurements (CSV -> JSON)",
-     microsteer::cli::calibrateCoilsCommand},
-    {"calibrate-frame",
-     "find the camera-to-coil rotation and mirror from the robot's motion (writes settings)",
-     microsteer::cli::calibrateFrameCommand},
-    {"list-devices", "list serial ports and USB devices (VID:PID, strings) usable as coils",
-     microsteer::cli::listDevicesCommand},
-    {"analyze", "metrics of a recorded run from its telemetry CSV; --plot writes a PNG",
-     microsteer::cli::analyzeCommand},
-    {"settings-table", "every setting's range and default, as the table in docs/settings.md",
-     microsteer::cli::settingsTableCommand},
-    {"realism", "background spectrum and bead profile: real bright-field vs simulated frames",
-     microsteer::cli::realismCommand},
+constexpr std::array<CommandFunction, microsteer::cli::kCommandList.size()> kFunctions{{
+    {"detect", microsteer::cli::detectCommand},
+    {"run", microsteer::cli::runCommand},
+    {"trials", microsteer::cli::trialsCommand},
+    {"calibrate-coils", microsteer::cli::calibrateCoilsCommand},
+    {"calibrate-frame", microsteer::cli::calibrateFrameCommand},
+    {"list-devices", microsteer::cli::listDevicesCommand},
+    {"analyze", microsteer::cli::analyzeCommand},
+    {"settings-table", microsteer::cli::settingsTableCommand},
+    {"realism", microsteer::cli::realismCommand},
 }};
 
-void printUsage(std::ostream& out) {
-    out << "usage: microsteer-cli <command> [flags]   (microsteer-cli <command> --help for its "
-           "flags)\n\n"
-           "commands:\n";
-    for (const Command& c : kCommands)
-        out << "  " << c.name << "\n      " << c.summary << "\n";
+constexpr bool sameNamesAsTheList() {
+    for (std::size_t i = 0; i < kFunctions.size(); ++i)
+        if (kFunctions[i].name != microsteer::cli::kCommandList[i].name)
+            return false;
+    return true;
 }
+static_assert(sameNamesAsTheList(), "kFunctions and CommandList.h's kCommandList disagree");
 
 }  // namespace
 
 int main(int argc, char** argv) {
-    if (argc < 2) {
-        printUsage(std::cerr);
-        return 2;
-    }
+    namespace cli = microsteer::cli;
+    if (const std::optional<int> status = cli::answerWithoutACommand(argc, argv))
+        return *status;
     const std::string_view name = argv[1];
-    if (name == "--help" || name == "-h" || name == "help") {
-        printUsage(std::cout);
-        return 0;
+    const CommandArgs args(argv + 2, argv + argc);
+    for (const CommandFunction& c : kFunctions) {
+        if (c.name == name)
+            return cli::runGuarded(
+                name, [&] { return c.run(args, std::cout, std::cerr); }, std::cerr);
     }
-    for (const Command& c : kCommands) {
-        if (c.name != name)
-            continue;
-        const CommandArgs args(argv + 2, argv + argc);
-        try {
-            return c.run(args, std::cout, std::cerr);
-        } catch (const microsteer::cli::UsageError& e) {
-            std::cerr << "microsteer-cli: " << e.what() << "\n";
-            return 2;
-        } catch (const std::exception& e) {
-            std::cerr << "microsteer-cli " << name << ": " << e.what() << "\n";
-            return 1;
-        }
-    }
-    std::cerr << "microsteer-cli: unknown command '" << name
-              << "' (microsteer-cli --help lists them)\n";
-    return 2;
+    return 2;  // unreachable: answerWithoutACommand knows every name of kFunctions
 }

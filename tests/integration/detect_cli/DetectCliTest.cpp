@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -34,8 +35,9 @@ struct Outcome {
     std::string output;  // stdout and stderr
 };
 
-Outcome runCli(const std::string& arguments) {
-    const std::string command = std::string(MICROSTEER_CLI_PATH) + " " + arguments + " 2>&1";
+// `command_line` through the shell, stdout and stderr together.
+Outcome runShell(const std::string& command_line) {
+    const std::string command = command_line + " 2>&1";
     Outcome o;
     FILE* pipe = popen(command.c_str(), "r");
     if (!pipe)
@@ -46,6 +48,10 @@ Outcome runCli(const std::string& arguments) {
     const int raw = pclose(pipe);
     o.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
     return o;
+}
+
+Outcome runCli(const std::string& arguments) {
+    return runShell(std::string(MICROSTEER_CLI_PATH) + " " + arguments);
 }
 
 struct CsvRow {
@@ -295,6 +301,77 @@ TEST(DetectCli, RunOnRealDataDetectsTheFirstFramesParticles) {
         EXPECT_GE(first_frame, c.at_least) << c.source;
         EXPECT_TRUE(fs::exists(dir / "shot.png"));
     }
+}
+
+// --- the front end (microsteer-cli) and the full executable (microsteer-cli-full) ---
+
+// The shared libraries the dynamic loader maps for `executable` (ldd's own mechanism).
+std::string librariesLoadedBy(const std::string& executable) {
+    return runShell("LD_TRACE_LOADED_OBJECTS=1 " + executable).output;
+}
+
+TEST(DetectCli, FrontEndStartsWithoutCodecVideoOrDeviceLibraries) {
+    const std::string front = librariesLoadedBy(MICROSTEER_CLI_PATH);
+    const std::string full = librariesLoadedBy(MICROSTEER_CLI_FULL_PATH);
+    for (const char* heavy : {"libopencv_imgcodecs", "libopencv_videoio", "libaravis", "libusb-1.0",
+                              "libgdal", "libavcodec", "libgstreamer"}) {
+        EXPECT_EQ(front.find(heavy), std::string::npos) << heavy << " in\n" << front;
+    }
+    // The method sees what is there: the full executable maps them, the front its own codecs.
+    EXPECT_NE(full.find("libopencv_imgcodecs"), std::string::npos) << full;
+    EXPECT_NE(full.find("libopencv_videoio"), std::string::npos) << full;
+    EXPECT_NE(front.find("libpng16"), std::string::npos) << front;
+    EXPECT_NE(front.find("libtiff"), std::string::npos) << front;
+}
+
+TEST(DetectCli, FrontEndAndFullExecutableWriteTheSameCsv) {
+    const fs::path dir = freshFolder("same_csv");
+    for (int i = 0; i < 3; ++i) {
+        const cv::Mat img = beadsAt({{60.0 + 2.0 * i, 50.0}, {200.3, 150.7 - i}, {250.0, 60.0}});
+        ASSERT_TRUE(cv::imwrite((dir / ("f_" + std::to_string(i) + ".png")).string(), img));
+    }
+    const std::string args = " detect " + (dir / "f_%d.png").string() + " --link --out ";
+    const Outcome front =
+        runShell(std::string(MICROSTEER_CLI_PATH) + args + (dir / "front.csv").string());
+    const Outcome full =
+        runShell(std::string(MICROSTEER_CLI_FULL_PATH) + args + (dir / "full.csv").string());
+    ASSERT_EQ(front.status, 0) << front.output;
+    ASSERT_EQ(full.status, 0) << full.output;
+    std::ifstream a(dir / "front.csv"), b(dir / "full.csv");
+    const std::string front_csv((std::istreambuf_iterator<char>(a)), {});
+    const std::string full_csv((std::istreambuf_iterator<char>(b)), {});
+    EXPECT_EQ(front_csv, full_csv);
+    EXPECT_EQ(readDetections(dir / "front.csv", true).size(), 9u) << front_csv;
+}
+
+TEST(DetectCli, FormatsTheFrontEndDeclinesAreReadByTheFullExecutable) {
+    // A JPEG and a 1-bit PNG: the front end does not decode them, the full executable does.
+    const fs::path dir = freshFolder("declined");
+    const cv::Mat img = beadsAt({{80.0, 60.0}, {240.0, 180.0}});
+    ASSERT_TRUE(cv::imwrite((dir / "beads.jpg").string(), img, {cv::IMWRITE_JPEG_QUALITY, 98}));
+    const Outcome jpeg =
+        runCli("detect " + (dir / "beads.jpg").string() + " --out " + (dir / "j.csv").string());
+    ASSERT_EQ(jpeg.status, 0) << jpeg.output;
+    EXPECT_EQ(readDetections(dir / "j.csv", false).size(), 2u) << jpeg.output;
+    ASSERT_TRUE(cv::imwrite((dir / "mask.png").string(), img, {cv::IMWRITE_PNG_BILEVEL, 1}));
+    const Outcome bilevel =
+        runCli("detect " + (dir / "mask.png").string() + " --out " + (dir / "b.csv").string());
+    EXPECT_EQ(bilevel.status, 0) << bilevel.output;
+    EXPECT_NE(bilevel.output.find("1 frames"), std::string::npos) << bilevel.output;
+}
+
+TEST(DetectCli, FrontEndWithoutTheFullExecutableSaysWhereItBelongs) {
+    const fs::path dir = freshFolder("alone");
+    fs::copy_file(MICROSTEER_CLI_PATH, dir / "microsteer-cli");
+    const std::string alone = (dir / "microsteer-cli").string();
+    const Outcome run = runShell(alone + " run --help");
+    EXPECT_EQ(run.status, 1) << run.output;
+    EXPECT_NE(run.output.find((dir / "microsteer-cli-full").string()), std::string::npos)
+        << run.output;
+    // What the front end does itself still works.
+    const Outcome help = runShell(alone + " detect --help");
+    EXPECT_EQ(help.status, 0) << help.output;
+    EXPECT_NE(help.output.find("--polarity"), std::string::npos) << help.output;
 }
 
 }  // namespace
