@@ -21,6 +21,7 @@ add_library(microsteer_pipeline STATIC
   SettingsRanges.cpp
   SnapshotRecorder.cpp
   StartupTracking.cpp
+  TrackerSettingsFor.cpp
   TrialHarness.cpp
 )
 target_link_libraries(microsteer_pipeline PUBLIC

@@ -9,6 +9,7 @@
 #include "microsteer/coils/CoilFaultText.h"
 #include "microsteer/control/GoalCheck.h"
 #include "microsteer/core/Angles.h"
+#include "microsteer/pipeline/TrackerSettingsFor.h"
 
 namespace microsteer::pipeline {
 
@@ -53,31 +54,6 @@ RobotTrackState toTrackState(vision::TrackStatus status) {
             return RobotTrackState::Lost;
     }
     return RobotTrackState::Lost;
-}
-
-vision::DetectorSettings detectorFor(const PipelineSettings& s, const ImageToLab& image_to_lab) {
-    vision::DetectorSettings d = s.tracking.detector;
-    d.um_per_px = image_to_lab.umPerPx();
-    return d;
-}
-
-vision::RobotTrackerSettings robotTrackerFor(const PipelineSettings& s) {
-    vision::RobotTrackerSettings r;
-    r.max_coast_s = s.tracking.max_coast_s;
-    if (s.tracking.roi_size_um && s.tracking.detector.diameter_um > 0.0)
-        r.roi_half_diameters = *s.tracking.roi_size_um / (2.0 * s.tracking.detector.diameter_um);
-    return r;
-}
-
-vision::MultiObjectTrackerSettings everythingTrackerFor(const PipelineSettings& s,
-                                                        const ImageToLab& image_to_lab) {
-    vision::MultiObjectTrackerSettings m;
-    // A swimmer at 3x the nominal speed moves this far between two detection passes.
-    const double max_step_um = 3.0 * std::max(8.0, s.simulation.speed_um_s) *
-                               std::max(s.tracking.full_detection_interval_s, 1.0 / 30.0);
-    m.search_range_px = image_to_lab.toPixels(std::max(max_step_um, s.control.robot_radius_um));
-    m.memory_frames = 3;
-    return m;
 }
 
 // Trail length: the last few seconds at up to 60 fps.

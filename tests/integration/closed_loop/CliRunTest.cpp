@@ -148,6 +148,21 @@ TEST(CliRun, ARawRecordingReplaysAsASource) {
     EXPECT_EQ(o.status, 0) << o.output;
     EXPECT_NE(o.output.find("frames: 25"), std::string::npos) << o.output;
     EXPECT_NE(o.output.find("end of the source"), std::string::npos) << o.output;
+    EXPECT_EQ(o.output.find(", paced"), std::string::npos) << o.output;  // offline: at once
+    // Watched in real time, the replay paces itself at its frames' recorded times, once: not
+    // also through the generic frame-rate pacer (it used to be both, and slept twice).
+    const Outcome paced =
+        runCli("run --source replay:" + raw.string() + " --frames 1000 --realtime");
+    EXPECT_EQ(paced.status, 0) << paced.output;
+    // The threaded loop keeps the newest frame: on a busy machine some may be replaced before
+    // the loop takes them, and are counted. None is lost uncounted.
+    const auto number_after = [&](const std::string& label) {
+        const auto at = paced.output.find("\n" + label);
+        return at == std::string::npos ? -1 : std::stoi(paced.output.substr(at + 1 + label.size()));
+    };
+    EXPECT_EQ(number_after("frames: ") + number_after("dropped frames: "), 25) << paced.output;
+    EXPECT_NE(paced.output.find(", paced)"), std::string::npos) << paced.output;
+    EXPECT_EQ(paced.output.find("played at its frame rate"), std::string::npos) << paced.output;
     std::filesystem::remove_all(folder);
 }
 

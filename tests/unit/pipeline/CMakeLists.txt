@@ -12,6 +12,7 @@ microsteer_add_gtest(microsteer_pipeline_tests
     EffectiveCoilLimitsTest.cpp
     SettingsRangesTest.cpp
     FieldModesTest.cpp
+    TrackerSettingsForTest.cpp
   LIBS microsteer_pipeline
   LABELS unit)
 target_include_directories(microsteer_pipeline_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/pipeline

@@ -58,6 +58,11 @@ struct TrackingSettings {
     double select_radius_um{10.0};          // a click selects the nearest robot within this
     double max_coast_s{0.5};                // robot not found for longer: lost, field off
     double full_detection_interval_s{0.1};  // how often everything in view is detected
+    // The fastest a particle in view swims: the tracker of everything in view links a
+    // detection to one up to three times this far away between two detection passes. A fact
+    // about the sample, not the simulator: with the simulated microscope the world's
+    // simulation.speed_um_s counts as well, when larger.
+    double max_speed_um_s{8.0};
     // Side of the square the selected robot is searched in, around its predicted position.
     // Larger follows faster or jerkier motion at more cost per frame; unset: four robot
     // diameters (18.8 µm for a 4.7 µm bead).

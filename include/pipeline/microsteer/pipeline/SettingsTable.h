@@ -158,6 +158,7 @@ void trackingFields(V& v, S& s) {
     v("select_radius_um", s.select_radius_um, SettingRange{0.0, 10000.0, "um"});
     v("max_coast_s", s.max_coast_s, SettingRange{0.0, 60.0, "s"});
     v("full_detection_interval_s", s.full_detection_interval_s, SettingRange{0.0, 60.0, "s"});
+    v("max_speed_um_s", s.max_speed_um_s, SettingRange{0.1, 1000.0, "um/s"});
     // Between 2 and 40 robot diameters as well (checked with detector.diameter_um).
     v("roi_size_um", s.roi_size_um, SettingRange{1.0, 8000.0, "um"});
     v("detector_origin", s.detector_origin);
