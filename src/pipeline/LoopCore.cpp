@@ -78,6 +78,7 @@ LoopCore::LoopCore(coils::CoilDriver& coils, coils::FieldCommander field_command
     frame_watchdog_.restart(SteadyClock::now());
     detections_.reserve(1024);
     obstacles_um_.reserve(1024);
+    selection_candidates_.reserve(1024);
     trail_px_.reserve(kTrailCapacity);
     trail_capacity_ = kTrailCapacity;
     telemetry_.mode = modeName(settings.control.mode);
@@ -95,6 +96,7 @@ void LoopCore::handle(const LoopCommand& command, const camera::Frame& current_f
                            controller_.setGoal(goal_);
                    },
                    [&](const ClearSelection&) {
+                       pending_selection_.reset();
                        robot_tracker_.clear();
                        trail_px_.clear();
                        setMessage("");
@@ -311,18 +313,40 @@ void LoopCore::ensureDetections(const camera::Frame& frame) {
 }
 
 void LoopCore::selectNearest(const camera::Frame& frame, PixelVec point_px, double radius_px) {
-    ensureDetections(frame);
     trail_px_.clear();
+    if (!detection_pass_done_) {
+        // Nothing seen yet (the session's first frame): a full detection here would delay
+        // this frame's coil command, so the click waits for this frame's observe().
+        robot_tracker_.clear();
+        pending_selection_ = PendingSelection{point_px, radius_px};
+        return;
+    }
+    // The pass is at most tracking.full_detection_interval_s old; each track moves on by its
+    // velocity to this frame's time, and the robot tracker's window does the rest.
+    const double since_pass_s = frame.source_time_s - last_full_detection_s_;
+    selection_candidates_.clear();
+    for (const vision::Track& track : everything_tracker_.tracks()) {
+        if (track.missed_frames > 0)
+            continue;
+        vision::Detection d = track.last;
+        d.position_px = track.position_px + track.velocity_px_s * since_pass_s;
+        selection_candidates_.push_back(d);
+    }
+    selectFrom(selection_candidates_, point_px, radius_px);
+}
+
+void LoopCore::selectFrom(std::span<const vision::Detection> candidates, PixelVec point_px,
+                          double radius_px) {
     if (std::isinf(radius_px)) {
-        if (detections_.empty()) {
+        if (candidates.empty()) {
             robot_tracker_.clear();
             setMessage("nothing to select: no robot detected in this frame");
             return;
         }
-        robot_tracker_.selectNearest(point_px, detections_);
+        robot_tracker_.selectNearest(point_px, candidates);
         return;
     }
-    if (!robot_tracker_.select(point_px, detections_, radius_px))
+    if (!robot_tracker_.select(point_px, candidates, radius_px))
         setMessage("");
 }
 
@@ -547,11 +571,16 @@ void LoopCore::observe(const camera::Frame& frame) {
     frame_rate_.add(frame.source_time_s);
     const bool due = frame.source_time_s - last_full_detection_s_ >=
                      settings_.tracking.full_detection_interval_s;
-    if (!due && detections_frame_ != frame.sequence)
+    if (!due && !pending_selection_ && detections_frame_ != frame.sequence)
         return;
     ensureDetections(frame);
     last_full_detection_s_ = frame.source_time_s;
+    detection_pass_done_ = true;
     everything_tracker_.update(detections_, frame.source_time_s);
+    if (pending_selection_) {
+        selectFrom(detections_, pending_selection_->point_px, pending_selection_->radius_px);
+        pending_selection_.reset();
+    }
 
     // Everything but the robot itself is an obstacle for the planner.
     obstacles_um_.clear();

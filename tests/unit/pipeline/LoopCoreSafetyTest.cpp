@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <opencv2/core.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <mutex>
@@ -114,13 +116,37 @@ class LoopCoreSafety : public ::testing::Test {
 TEST_F(LoopCoreSafety, NothingIsSentUntilArmed) {
     const camera::FramePtr f = nextFrame();
     const LabVec_um target = f->ground_truth->particles.front().position_um + LabVec_um{50.0, 0.0};
-    const TelemetrySample& t = step(f, {SelectRobotAt{robotPixel(*f), 20.0}, SetTarget{target}});
+    step(f, {SelectRobotAt{robotPixel(*f), 20.0}, SetTarget{target}});
+    // A click on the session's first frame takes effect after that frame's command (below).
+    const TelemetrySample& t = step(nextFrame());
     EXPECT_EQ(t.track_state, RobotTrackState::Tracking);
     EXPECT_FALSE(t.field_on);
     EXPECT_EQ(t.field_off_reason, FieldOffReason::NotArmed);
     for (int i = 0; i < 20; ++i)
         step(nextFrame());
     EXPECT_TRUE(coils.applied.empty());
+}
+
+// Selecting runs no full-frame detection on the critical path (issue 14): before the first
+// detection pass the click waits for that frame's observe(), after its coil command; later it
+// picks from the last pass's tracks. Shown with a frame the robot is not on: a detection of
+// that frame would find nothing to select.
+TEST_F(LoopCoreSafety, ASelectionComesFromTheLastDetectionPassNotFromANewDetection) {
+    const camera::FramePtr first = nextFrame();
+    const TelemetrySample& on_first = step(first, {SelectRobotAt{robotPixel(*first), 20.0}});
+    EXPECT_EQ(on_first.track_state, RobotTrackState::NoSelection);        // not yet: no pass so far
+    EXPECT_EQ(step(nextFrame()).track_state, RobotTrackState::Tracking);  // the first's pass
+
+    step(nextFrame(), {ClearSelection{}});
+    const camera::FramePtr seen = nextFrame();
+    step(seen);
+    auto empty = std::make_shared<camera::Frame>(*seen);
+    empty->image = cv::Mat(seen->image.size(), seen->image.type(), cv::mean(seen->image));
+    empty->sequence = seen->sequence + 1;
+    empty->source_time_s = seen->source_time_s + 1.0 / 30.0;
+    const TelemetrySample& t = step(empty, {SelectRobotAt{robotPixel(*seen), 20.0}});
+    // Selected from the tracks; this frame shows no robot, so the tracker coasts.
+    EXPECT_EQ(t.track_state, RobotTrackState::Coasting);
 }
 
 TEST_F(LoopCoreSafety, AGoalOutsideTheViewIsRefusedNamingThePointAndTheFieldStaysOff) {

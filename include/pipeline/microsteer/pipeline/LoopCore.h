@@ -18,8 +18,8 @@
 #include "microsteer/control/SteeringController.h"
 #include "microsteer/core/ImageToLab.h"
 #include "microsteer/core/Telemetry.h"
-#include "microsteer/pipeline/FrameCalibration.h"
 #include "microsteer/pipeline/FieldModePlayer.h"
+#include "microsteer/pipeline/FrameCalibration.h"
 #include "microsteer/pipeline/FrameRateMeter.h"
 #include "microsteer/pipeline/FrameWatchdog.h"
 #include "microsteer/pipeline/LatencyWindow.h"
@@ -84,7 +84,11 @@ class LoopCore {
     }
 
   private:
+    // A click: selected from the last detection pass's tracks, or after this frame's
+    // observe() when there was no pass yet (no full-frame detection on the critical path).
     void selectNearest(const camera::Frame& frame, PixelVec point_px, double radius_px);
+    void selectFrom(std::span<const vision::Detection> candidates, PixelVec point_px,
+                    double radius_px);
     void ensureDetections(const camera::Frame& frame);
     void commandZero();
     // Coils already stopped: remember why, for the snapshot and the CLI's exit status.
@@ -127,6 +131,14 @@ class LoopCore {
     std::vector<vision::Detection> detections_;
     std::uint64_t detections_frame_{~0ULL};
     double last_full_detection_s_{-1e300};
+    bool detection_pass_done_{false};
+    // The last pass's tracks moved on to the clicked frame's time (reserved: no allocation).
+    std::vector<vision::Detection> selection_candidates_;
+    struct PendingSelection {
+        PixelVec point_px;
+        double radius_px;
+    };
+    std::optional<PendingSelection> pending_selection_;
     std::vector<LabVec_um> obstacles_um_;
     std::vector<PixelVec> trail_px_;
     std::size_t trail_capacity_{0};
