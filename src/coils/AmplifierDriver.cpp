@@ -162,10 +162,15 @@ std::string AmplifierDriver::describe() const {
 }
 
 CoilStatus AmplifierDriver::status() const {
-    const std::lock_guard lock(mutex_);
-    CoilStatus s = status_;
-    s.armed = s.armed && armed_.load();  // a safeStop() shows at once, before the I/O thread runs
+    CoilStatus s;
+    statusInto(s);
     return s;
+}
+
+void AmplifierDriver::statusInto(CoilStatus& out) const {
+    const std::lock_guard lock(mutex_);
+    out = status_;                           // copy-assignment: the message reuses out's capacity
+    out.armed = out.armed && armed_.load();  // a safeStop() shows at once, before the I/O thread
 }
 
 CoilCurrents_A AmplifierDriver::limits_A() const {

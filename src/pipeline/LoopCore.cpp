@@ -432,7 +432,8 @@ const TelemetrySample& LoopCore::steer(const camera::Frame& frame, SteadyTime av
     }
 
     // 2. Is the coil layer healthy?
-    const coils::CoilStatus coil_status = coils_.status();
+    coils_.statusInto(coil_status_);
+    const coils::CoilStatus& coil_status = coil_status_;
     t.currents_measured_A = coil_status.measured_A;
     events_.coilStatus(coil_status);
     checkCoilHealth(coil_status);
@@ -574,6 +575,8 @@ void LoopCore::observe(const camera::Frame& frame) {
     if (!due && !pending_selection_ && detections_frame_ != frame.sequence)
         return;
     ensureDetections(frame);
+    if (!detection_pass_done_)
+        everything_tracker_.reserveFor(frame.image.cols, frame.image.rows, detections_.capacity());
     last_full_detection_s_ = frame.source_time_s;
     detection_pass_done_ = true;
     everything_tracker_.update(detections_, frame.source_time_s);
@@ -597,6 +600,11 @@ void LoopCore::observe(const camera::Frame& frame) {
 void LoopCore::fillSnapshot(LoopSnapshot& s) const {
     s.telemetry = telemetry_;
     s.image_to_lab = image_to_lab_;
+    // A pooled snapshot's vectors keep their capacity; give them the loop's own once, so that
+    // a trail or a crowd that grows a little each frame does not reallocate each frame.
+    s.particles.reserve(obstacles_um_.capacity());
+    s.obstacles_um.reserve(obstacles_um_.capacity());
+    s.trail_px.reserve(trail_capacity_);
     s.particles.clear();
     for (const vision::Track& track : everything_tracker_.tracks()) {
         if (track.missed_frames > 0)
@@ -620,7 +628,7 @@ void LoopCore::fillSnapshot(LoopSnapshot& s) const {
     s.goal_um = goal_um_;
     s.obstacles_um.assign(obstacles_um_.begin(), obstacles_um_.end());
     s.obstacle_radius_um = settings_.control.robot_radius_um + settings_.control.obstacle_margin_um;
-    s.coils = coils_.status();
+    coils_.statusInto(s.coils);
     s.statistics.latency_ms_median = latencies_.quantile(0.5);
     s.statistics.latency_ms_p99 = latencies_.quantile(0.99);
     s.statistics.fps = frame_rate_.fps();

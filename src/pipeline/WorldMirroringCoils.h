@@ -27,9 +27,13 @@ class WorldMirroringCoils final : public coils::CoilDriver {
         world_->setCoilCurrents(CoilCurrents_A{});
     }
     coils::CoilStatus status() const override {
-        coils::CoilStatus s = amplifier_->status();
-        world_->setCoilCurrents(s.connected ? s.measured_A : CoilCurrents_A{});
+        coils::CoilStatus s;
+        statusInto(s);
         return s;
+    }
+    void statusInto(coils::CoilStatus& out) const override {
+        amplifier_->statusInto(out);
+        world_->setCoilCurrents(out.connected ? out.measured_A : CoilCurrents_A{});
     }
     coils::AcceptedCurrents acceptedCurrents() const override {
         return amplifier_->acceptedCurrents();

@@ -86,9 +86,14 @@ void SimulatedCoils::safeStop() noexcept {
 }
 
 coils::CoilStatus SimulatedCoils::status() const {
+    coils::CoilStatus s;
+    statusInto(s);
+    return s;
+}
+
+void SimulatedCoils::statusInto(coils::CoilStatus& s) const {
     const std::lock_guard lock(mutex_);
     checkFaultLocked();
-    coils::CoilStatus s;
     s.connected = true;
     s.armed = armed_;
     s.commanded_A = commanded_A_;
@@ -98,7 +103,6 @@ coils::CoilStatus SimulatedCoils::status() const {
     s.temperature_C = settings_.temperature_C;
     s.fault_flags = fault_flags_;
     s.message = message_;
-    return s;
 }
 
 std::string SimulatedCoils::describe() const {

@@ -8,13 +8,23 @@
 
 namespace microsteer::vision {
 
+namespace {
+constexpr std::size_t kFoundPerBandReserved = 256;
+}  // namespace
+
 BlobDetector::BlobDetector(DetectorSettings settings)
     : settings_(settings)
     , geometry_(DetectorGeometry::of(settings_))
     , bandpass_(settings_.refinement == Refinement::MaskedCentroid)
     , background_(settings_.background_scale_px)
     , bands_{RowBand(settings_, geometry_), RowBand(settings_, geometry_)}
-    , centroid_(settings_, geometry_) {}
+    , centroid_(settings_, geometry_) {
+    // Room for a crowded ROI or band from the start: a robot's window that meets one more
+    // neighbour than ever before must not allocate on the loop thread.
+    for (RowBand& band : bands_)
+        band.found.reserve(kFoundPerBandReserved);
+    merger_.reserve(2 * kFoundPerBandReserved);
+}
 
 void BlobDetector::setThreads(int threads) {
     threads_ = std::clamp(threads, 1, 2);

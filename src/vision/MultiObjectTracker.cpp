@@ -34,6 +34,25 @@ void MultiObjectTracker::reset() {
     next_id_ = 0;
 }
 
+void MultiObjectTracker::reserveFor(int width_px, int height_px, std::size_t detections) {
+    // The grid findCandidateLinks() lays over the detections' extent, at its widest.
+    const double cell = std::max(settings_.search_range_px, 1e-6);
+    const auto cells = [&](int extent_px) {
+        return static_cast<std::size_t>(std::min(4096, static_cast<int>(extent_px / cell) + 1));
+    };
+    grid_heads_.reserve(cells(width_px) * cells(height_px));
+    for (auto* v : {&grid_next_, &detection_ids_, &det_to_track_, &track_to_det_, &parent_,
+                    &cluster_tracks_, &cluster_dets_})
+        v->reserve(2 * detections);
+    tracks_.reserve(2 * detections);
+    next_tracks_.reserve(2 * detections);
+    track_time_s_.reserve(2 * detections);
+    next_time_s_.reserve(2 * detections);
+    predicted_.reserve(2 * detections);
+    pairs_.reserve(8 * detections);
+    members_.reserve(4 * detections);
+}
+
 void MultiObjectTracker::update(std::span<const Detection> detections, double time_s) {
     predict(time_s);
     findCandidateLinks(detections);

@@ -8,7 +8,9 @@ namespace microsteer::vision {
 
 namespace {
 
-constexpr std::size_t kScratchCapacity = 64;
+// What the window's detection may find before duplicates are merged (both of the detector's
+// bands, 256 each): reserved so that a crowded window does not allocate on the loop thread.
+constexpr std::size_t kScratchCapacity = 512;
 // Lost with more than this fraction of the robot's disc above threshold: something covers
 // the place where it should be (an object too large or too odd to be detected as a bead).
 constexpr double kOccludedCoverage = 0.5;

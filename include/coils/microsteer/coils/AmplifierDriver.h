@@ -97,6 +97,7 @@ class AmplifierDriver final : public CoilDriver {
     Result<void> apply(const CoilCurrents_A& currents_A) override;
     void safeStop() noexcept override;
     CoilStatus status() const override;
+    void statusInto(CoilStatus& out) const override;
     std::string describe() const override;
     // The effective limits and the protocol's current encoding (int32 mA or float32 A).
     AcceptedCurrents acceptedCurrents() const override;

@@ -67,6 +67,10 @@ class CoilDriver {
     virtual void safeStop() noexcept = 0;
     // Latest known state (non-blocking).
     virtual CoilStatus status() const = 0;
+    // The same into `out`, reusing its message's capacity: the loop reads the status every
+    // frame and must not allocate (a driver whose message outgrows the short-string buffer
+    // would otherwise cost an allocation a frame). The default copies status().
+    virtual void statusInto(CoilStatus& out) const { out = status(); }
     virtual std::string describe() const = 0;
     // Known once the driver is connected (openAmplifier returns connected drivers). The
     // default suits a device with no wire and no limit of its own; a driver that has either

@@ -139,6 +139,7 @@ class LoopCore {
         double radius_px;
     };
     std::optional<PendingSelection> pending_selection_;
+    coils::CoilStatus coil_status_;  // this frame's, read in place (no allocation)
     std::vector<LabVec_um> obstacles_um_;
     std::vector<PixelVec> trail_px_;
     std::size_t trail_capacity_{0};

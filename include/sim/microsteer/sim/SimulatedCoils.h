@@ -27,6 +27,7 @@ class SimulatedCoils final : public coils::CoilDriver {
     Result<void> apply(const CoilCurrents_A& currents_A) override;
     void safeStop() noexcept override;
     coils::CoilStatus status() const override;
+    void statusInto(coils::CoilStatus& out) const override;
     std::string describe() const override;
 
   private:

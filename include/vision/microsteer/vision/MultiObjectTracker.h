@@ -48,6 +48,10 @@ class MultiObjectTracker {
     // For each detection of the last update, the id of the track it belongs to.
     std::span<const int> detectionIds() const { return detection_ids_; }
     void reset();
+    // Sizes the work buffers for frames of width_px × height_px with up to `detections` a
+    // frame, so that update() allocates nothing while a crowd spreads over the frame (the
+    // search grid covers the detections' extent, which grows as particles move apart).
+    void reserveFor(int width_px, int height_px, std::size_t detections);
 
     const MultiObjectTrackerSettings& settings() const { return settings_; }
 

@@ -14,6 +14,11 @@ class DuplicateMerger {
   public:
     // Removes duplicates from `detections` in place; the survivors keep their order.
     void merge(std::vector<Detection>& detections, double separation_px);
+    // Room for this many detections before the first merge (merge() grows with its input).
+    void reserve(std::size_t detections) {
+        order_.reserve(detections);
+        removed_.reserve(detections);
+    }
 
   private:
     std::vector<int> order_;

@@ -1,0 +1,80 @@
+// The whole loop allocates nothing per frame in steady state (issue 14): selecting, steering to
+// a target, holding there, the detection passes and linking, and filling the snapshot the
+// observers and the recorder get. A dedicated executable, because replacing operator new
+// affects the whole program.
+
+#include <gtest/gtest.h>
+
+#include "support/CountingOperatorNew.h"
+
+#include <chrono>
+#include <optional>
+
+#include "microsteer/pipeline/FieldCommanderFactory.h"
+#include "microsteer/pipeline/LoopCore.h"
+#include "microsteer/pipeline/LoopSnapshot.h"
+#include "microsteer/sim/SimulatedRig.h"
+
+namespace microsteer::pipeline {
+namespace {
+
+struct FrameCounts {
+    long allocations{0};
+    int frames{0};
+    int frames_field_on{0};
+    int frames_held{0};
+};
+
+// Steers the simulated robot to a target 60 um away and holds it there, counting operator new
+// inside the loop's own calls (the simulator's rendering is the camera's, not the loop's).
+FrameCounts countDuringSession(PipelineSettings settings, int frames, int warm_up_frames) {
+    settings.simulation.seed = 11;
+    settings.simulation.distractor_count = 4;
+    sim::SimulatedRig rig = sim::makeSimulatedRig(settings.simulation);
+    const ImageToLab image_to_lab = settings.simulation.imageToLab();
+    LoopCore core(*rig.coils, makeFieldCommander(settings.coils, *rig.coils).value(), image_to_lab,
+                  settings, FrameWatchdog::disabled());
+    LoopSnapshot snapshot;
+    FrameCounts counts;
+    for (int k = 0; k < frames; ++k) {
+        const camera::FramePtr frame = rig.camera->grab(std::chrono::milliseconds(1000)).value();
+        const long before = test::allocationsSoFar();
+        if (k == 0) {
+            const LabVec_um robot_um = frame->ground_truth->particles.front().position_um;
+            core.handle(SelectRobotAt{image_to_lab.toPixels(robot_um), 20.0}, *frame);
+            core.handle(SetTarget{robot_um + LabVec_um{60.0, 0.0}}, *frame);
+            core.handle(Arm{}, *frame);
+        }
+        const TelemetrySample& t = core.steer(*frame, SteadyClock::now());
+        core.observe(*frame);
+        core.fillSnapshot(snapshot);
+        snapshot.frame = frame;
+        const long during = test::allocationsSoFar() - before;
+        if (k < warm_up_frames)
+            continue;
+        counts.allocations += during;
+        ++counts.frames;
+        counts.frames_field_on += t.field_on ? 1 : 0;
+        counts.frames_held += t.phase == std::string_view("holding") ? 1 : 0;
+    }
+    return counts;
+}
+
+TEST(LoopNoAllocation, SteeringToATargetAndHoldingAllocatesNothingPerFrame) {
+    PipelineSettings settings;
+    const FrameCounts c = countDuringSession(settings, 900, 60);
+    EXPECT_EQ(c.allocations, 0) << "over " << c.frames << " frames";
+    // The session really steered and held: the count covers both.
+    EXPECT_GT(c.frames_field_on, 600);
+    EXPECT_GT(c.frames_held, 100);
+}
+
+TEST(LoopNoAllocation, TheCounterSeesTheLoopsFirstFrames) {
+    // The first frames fill every buffer: a counter that sees nothing there sees nothing.
+    PipelineSettings settings;
+    const FrameCounts c = countDuringSession(settings, 3, 0);
+    EXPECT_GT(c.allocations, 0);
+}
+
+}  // namespace
+}  // namespace microsteer::pipeline
