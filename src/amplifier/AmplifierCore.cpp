@@ -69,6 +69,7 @@ portable::V1PeerConfig peerConfig(const AmplifierConfig& c) {
     p.waveform_max_frequency_mHz = std::isnan(max_mHz) || max_mHz < 0.0
                                        ? 0
                                        : static_cast<std::int32_t>(std::min(max_mHz, 2e9));
+    p.understands_waveform = c.understands_waveform;
     return p;
 }
 
@@ -165,6 +166,34 @@ void AmplifierCore::FrameGate::onFrame(const portable::V1Frame& frame) {
     if (core_.dropThisOne())
         return;
     core_.peer_.handle(frame, core_.now_.count());
+    if (frame.type == static_cast<std::uint8_t>(v1::MessageType::SetWaveform)) {
+        core_.logWaveform(frame, core_.peer_.waveformPlaying() &&
+                                     core_.peer_.lastAppliedSequence() == frame.sequence);
+    }
+    core_.noteWaveformStopped();
+}
+
+void AmplifierCore::noteWaveformStopped() {
+    const bool playing = peer_.waveformPlaying();
+    if (waveform_was_playing_ && !playing)
+        log(now_, AmplifierEventKind::Waveform, "waveform stopped");
+    waveform_was_playing_ = playing;
+}
+
+// One line per SET_WAVEFORM, so a test can count what the host sent and see what was refused.
+void AmplifierCore::logWaveform(const portable::V1Frame& frame, bool accepted) {
+    if (!accepted) {
+        log(now_, AmplifierEventKind::Refused,
+            config_.understands_waveform
+                ? "SET_WAVEFORM refused (seq " + std::to_string(frame.sequence) + ")"
+                : "SET_WAVEFORM refused: unknown type (a protocol 1.0 amplifier), seq " +
+                      std::to_string(frame.sequence));
+        return;
+    }
+    const auto& w = peer_.waveform();
+    log(now_, AmplifierEventKind::Waveform,
+        "waveform playing: " + std::to_string(w.frequency_mHz()) + " mHz (seq " +
+            std::to_string(frame.sequence) + ")");
 }
 
 void AmplifierCore::PeerIo::write(const std::uint8_t* bytes, std::size_t count) {
@@ -269,6 +298,7 @@ void AmplifierCore::tick(Micros now) {
     // The watchdog and the slew toward the setpoints: the firmware's own code. The peer arms
     // only on a v1 ARM, so under SerialTransfer its watchdog never fires (that firmware has none).
     peer_.tick(now.count());
+    noteWaveformStopped();  // the watchdog, a latched fault
 
     double sum_sq = 0.0;
     for (std::size_t i = 0; i < kCoilCount; ++i)

@@ -18,6 +18,10 @@ const char* toString(AmplifierEventKind kind) {
             return "energised";
         case AmplifierEventKind::Zeroed:
             return "zeroed";
+        case AmplifierEventKind::Waveform:
+            return "waveform";
+        case AmplifierEventKind::Refused:
+            return "refused";
     }
     return "?";
 }

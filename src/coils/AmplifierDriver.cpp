@@ -8,6 +8,7 @@
 #include "AmplifierHello.h"
 #include "IoWakeup.h"
 #include "LinkProtocol.h"
+#include "RenderedWaveform.h"
 #include "SerialTransferLink.h"
 #include "V1Link.h"
 #include "microsteer/coils/CoilFaultText.h"
@@ -26,6 +27,27 @@ std::string formatAmps(double a) {
     std::array<char, 32> buf{};
     std::snprintf(buf.data(), buf.size(), "%.3f A", a);
     return buf.data();
+}
+
+Error notArmed() {
+    return makeError(ErrorCategory::InvalidArgument,
+                     "coils are not armed: arm them first (after a fault or an emergency "
+                     "stop, arming is the explicit way back)");
+}
+
+// Whether a new waveform differs enough from the one playing that the coils need time to
+// follow it before their measurements are judged (the open/shorted-coil check).
+bool movesTheCoils(const std::optional<CoilWaveform_A>& before, const CoilWaveform_A& after,
+                   double threshold_A) {
+    if (!before)
+        return true;
+    for (std::size_t k = 0; k < kCoilCount; ++k) {
+        if (std::abs(after.bias_A[k] - before->bias_A[k]) +
+                std::hypot(after.cos_A[k] - before->cos_A[k], after.sin_A[k] - before->sin_A[k]) >
+            threshold_A)
+            return true;
+    }
+    return false;
 }
 
 std::uint32_t bit(CoilFault f) {
@@ -118,6 +140,9 @@ struct AmplifierDriver::IoState {
     std::uint64_t handled_query{0};
     std::optional<std::uint16_t> query_sequence;
     bool query_any_status{false};  // SerialTransfer: the next measured reply answers it
+    RenderedWaveform rendered;     // what the amplifier plays (SET_WAVEFORM), as far as we know
+    std::optional<std::uint16_t> waveform_sequence;  // the newest SET_WAVEFORM sent
+    std::uint16_t status_sequence{0};                // the newest STATUS_REQUEST sent
     CoilCurrents_A settle_reference{};
     SteadyTime settle_since{};
     int mismatches{0};
@@ -193,6 +218,15 @@ Result<void> AmplifierDriver::acceptHello(const v1::HelloInfo& hello, const std:
                         std::to_string(i + 1) + " " + formatAmps(limits_A_[i]);
         }
     }
+    const bool renders =
+        protocol_ == WireProtocol::V1 &&
+        (hello.version_major > 1 || (hello.version_major == 1 && hello.version_minor >= 1));
+    waveform_support_ = renders ? WaveformSupport::Yes : WaveformSupport::No;
+    if (!renders) {
+        waveform_refusal_ = "the amplifier " + describeFirmware(hello) +
+                            " predates protocol 1.1 and renders no waveform (SET_WAVEFORM): "
+                            "the rotating field is sampled on the host, one SET_CURRENTS a frame";
+    }
     status_.message = "connected to " + describeFirmware(hello) + " on " + device;
     if (!narrowed.empty())
         status_.message += "; the amplifier's own limit (HELLO) applies: " + narrowed;
@@ -240,11 +274,8 @@ Result<void> AmplifierDriver::arm() {
 }
 
 Result<void> AmplifierDriver::apply(const CoilCurrents_A& currents_A) {
-    if (!armed_.load()) {
-        return makeError(ErrorCategory::InvalidArgument,
-                         "coils are not armed: arm them first (after a fault or an emergency "
-                         "stop, arming is the explicit way back)");
-    }
+    if (!armed_.load())
+        return notArmed();
     std::unique_lock lock(mutex_);
     if (!status_.connected) {
         return makeError(ErrorCategory::Disconnected, "amplifier disconnected: " + status_.message);
@@ -260,6 +291,66 @@ Result<void> AmplifierDriver::apply(const CoilCurrents_A& currents_A) {
     }
     pending_currents_ = currents_A;
     currents_pending_ = true;
+    waveform_pending_ = false;
+    wakeup_->notify();
+    return {};
+}
+
+std::optional<Error> AmplifierDriver::waveformRefusal() const {
+    if (isSerialTransfer(protocol_)) {
+        return makeError(ErrorCategory::InvalidArgument,
+                         "the lab's SerialTransfer firmware gets no SET_WAVEFORM: the rotating "
+                         "field is sampled on the host, one command a frame");
+    }
+    if (waveform_support_ == WaveformSupport::Yes)
+        return std::nullopt;
+    return makeError(ErrorCategory::InvalidArgument, waveform_refusal_.empty()
+                                                         ? "the amplifier has not said (HELLO) "
+                                                           "whether it renders waveforms"
+                                                         : waveform_refusal_);
+}
+
+bool AmplifierDriver::rendersWaveforms() const {
+    const std::lock_guard lock(mutex_);
+    return !waveformRefusal();
+}
+
+void AmplifierDriver::waveformUnknownToTheAmplifier() {
+    const std::lock_guard lock(mutex_);
+    waveform_support_ = WaveformSupport::No;
+    waveform_pending_ = false;
+    waveform_refusal_ =
+        "the amplifier answered SET_WAVEFORM with NACK unknown type (a protocol "
+        "1.0 amplifier?): the rotating field is sampled on the host, one "
+        "SET_CURRENTS a frame, for this session";
+}
+
+Result<void> AmplifierDriver::applyWaveform(const CoilWaveform_A& waveform) {
+    if (!armed_.load())
+        return notArmed();
+    std::unique_lock lock(mutex_);
+    if (std::optional<Error> refusal = waveformRefusal())
+        return *refusal;
+    if (!status_.connected)
+        return makeError(ErrorCategory::Disconnected, "amplifier disconnected: " + status_.message);
+    if (!std::isfinite(waveform.frequency_Hz)) {
+        return makeError(ErrorCategory::InvalidArgument,
+                         "waveform frequency is not a number: refused");
+    }
+    for (std::size_t i = 0; i < kCoilCount; ++i) {
+        // The exact peak over a turn, as the amplifier checks it (NACK over limit otherwise).
+        const double peak_A = waveform.peak_A(i);
+        if (!std::isfinite(peak_A) || peak_A > limits_A_[i]) {
+            return makeError(ErrorCategory::InvalidArgument,
+                             "coil " + std::to_string(i + 1) + ": a waveform peaking at " +
+                                 formatAmps(peak_A) + " is beyond its limit of " +
+                                 formatAmps(limits_A_[i]) +
+                                 " (the waveform must be limited before the driver)");
+        }
+    }
+    pending_waveform_ = waveform;
+    waveform_pending_ = true;
+    currents_pending_ = false;
     wakeup_->notify();
     return {};
 }
@@ -373,9 +464,14 @@ void AmplifierDriver::run() {
         }
         if (io.link->expectsReply(request) && !io.first_unanswered)
             io.first_unanswered = now;
-        if (request == LinkRequest::SetCurrents || request == LinkRequest::Heartbeat) {
+        if (request == LinkRequest::SetCurrents || request == LinkRequest::Heartbeat ||
+            request == LinkRequest::SetWaveform) {
             io.last_command = now;
         }
+        // Either replaces a playing waveform on the amplifier (and so does its refusal of
+        // SET_CURRENTS, which latches a fault here).
+        if (request == LinkRequest::SetCurrents || request == LinkRequest::Disarm)
+            io.rendered.stop();
         return seq;
     };
     // Zeros and DISARM on the wire, state to disarmed; `fault` bits latch until arm().
@@ -402,6 +498,43 @@ void AmplifierDriver::run() {
         if (io.arm_sequence) {
             finishArm(makeError(ErrorCategory::Transient, "arming interrupted: " + why));
         }
+    };
+    // A waveform goes on the wire only when it differs from the one playing: the same one
+    // again is a refresh (last_fresh_command), and HEARTBEAT keeps the amplifier fed.
+    auto sendWaveform = [&](const CoilWaveform_A& waveform, SteadyTime now) {
+        if (io.rendered.playing() && *io.rendered.waveform() == waveform)
+            return;
+        if (movesTheCoils(io.rendered.waveform(), waveform, options_.mismatch_abs_A / 2)) {
+            io.settle_since = now;
+            io.mismatches = 0;
+        }
+        io.link->stageWaveform(waveform);
+        io.waveform_sequence = send(LinkRequest::SetWaveform, CoilCurrents_A{});
+        // io.commanded stays the last SET_CURRENTS: what an amplifier that refuses this
+        // waveform keeps doing.
+        io.rendered.sent(waveform, SteadyClock::now());
+    };
+    // What a STATUS should measure: the static command, or what the amplifier renders of its
+    // waveform between that STATUS's request and its reply (with the phase it cannot know).
+    using Expectation = RenderedWaveform::Expectation;
+    auto expectation = [&](std::uint16_t status_sequence, SteadyTime now) {
+        Expectation x{io.commanded, {}};
+        if (!io.rendered.playing())
+            return x;
+        const std::optional<Expectation> r = status_sequence == io.status_sequence
+                                                 ? io.rendered.expected(io.last_status_request, now)
+                                                 : std::nullopt;
+        if (!r) {
+            // Not yet acknowledged: nothing is known of its phase, so only its envelope.
+            for (std::size_t i = 0; i < kCoilCount; ++i) {
+                x.current_A[i] = io.rendered.waveform()->bias_A[i];
+                x.spread_A[i] = io.rendered.waveform()->peak_A(i);
+            }
+            return x;
+        }
+        const std::lock_guard lock(mutex_);
+        status_.commanded_A = r->current_A;
+        return *r;
     };
     auto publishErrors = [&] {
         const std::lock_guard lock(mutex_);
@@ -522,6 +655,8 @@ void AmplifierDriver::run() {
         std::uint64_t query_ticket = 0;
         CoilCurrents_A new_currents{};
         bool have_currents = false;
+        CoilWaveform_A new_waveform{};
+        bool have_waveform = false;
         {
             const std::lock_guard lock(mutex_);
             if (arm_requested_ > io.handled_arm)
@@ -533,6 +668,11 @@ void AmplifierDriver::run() {
                 currents_pending_ = false;
                 have_currents = true;
             }
+            if (waveform_pending_) {
+                new_waveform = pending_waveform_;
+                waveform_pending_ = false;
+                have_waveform = true;
+            }
         }
         if (arm_ticket != 0) {
             io.handled_arm = arm_ticket;
@@ -543,6 +683,7 @@ void AmplifierDriver::run() {
             }
             io.mismatches = 0;
             io.commanded = {};
+            io.rendered.stop();
             io.settle_reference = {};
             io.settle_since = now;
             io.last_fresh_command = now;
@@ -578,7 +719,7 @@ void AmplifierDriver::run() {
         }
 
         // 3. Commands and the heartbeat, while the commands are fresh.
-        if (have_currents)
+        if (have_currents || have_waveform)
             io.last_fresh_command = now;
         if (io.armed && now - io.last_fresh_command > options_.command_lifetime) {
             const auto silent =
@@ -591,7 +732,11 @@ void AmplifierDriver::run() {
         }
         if (io.armed && have_currents) {
             io.commanded = new_currents;
+            // After a waveform the coils come from wherever it had turned them: let them settle.
+            const bool ends_a_waveform = io.rendered.playing();
             send(LinkRequest::SetCurrents, io.commanded);
+            if (ends_a_waveform)
+                io.settle_since = now;
             for (std::size_t i = 0; i < kCoilCount; ++i) {
                 if (std::abs(io.commanded[i] - io.settle_reference[i]) >
                     options_.mismatch_abs_A / 2) {
@@ -603,6 +748,8 @@ void AmplifierDriver::run() {
             const std::lock_guard lock(mutex_);
             status_.commanded_A = io.commanded;
         }
+        if (io.armed && have_waveform)
+            sendWaveform(new_waveform, now);
         now = SteadyClock::now();
         if (io.armed && now - io.last_command >= options_.command_period) {
             send(io.link->keepAlive(), io.commanded);
@@ -614,6 +761,7 @@ void AmplifierDriver::run() {
                 io.handled_query = query_ticket;
             if (replies == ReplyModel::PerRequest) {
                 const std::uint16_t seq = send(LinkRequest::StatusRequest, io.commanded);
+                io.status_sequence = seq;
                 if (query_ticket != 0)
                     io.query_sequence = seq;
             } else {
@@ -640,6 +788,9 @@ void AmplifierDriver::run() {
                 case LinkEvent::Kind::HelloReply:
                     break;
                 case LinkEvent::Kind::Ack:
+                    if (e.about == v1::MessageType::SetWaveform && io.waveform_sequence &&
+                        e.sequence == *io.waveform_sequence)
+                        io.rendered.acknowledged(now);
                     if (io.arm_sequence && e.about == v1::MessageType::Arm &&
                         e.sequence == *io.arm_sequence) {
                         io.armed = true;
@@ -660,6 +811,18 @@ void AmplifierDriver::run() {
                         finishArm(makeError(ErrorCategory::Protocol,
                                             std::string("the amplifier refused to arm: ") +
                                                 v1::toString(e.reason)));
+                    } else if (e.about == v1::MessageType::SetWaveform &&
+                               e.reason == v1::NackReason::UnknownType) {
+                        // An old amplifier: it keeps what it was doing; the loop samples the
+                        // field from its next frame on (rendersWaveforms() is false now).
+                        io.rendered.stop();
+                        waveformUnknownToTheAmplifier();
+                    } else if (io.armed && e.about == v1::MessageType::SetWaveform &&
+                               static_cast<std::int16_t>(e.sequence - io.armed_at_sequence) > 0) {
+                        wireSafeStop(bit(CoilFault::ProtocolError),
+                                     std::string("the amplifier refused a waveform (") +
+                                         v1::toString(e.reason) +
+                                         "): coils commanded to zero; arm again to continue");
                     } else if (io.armed && e.about == v1::MessageType::SetCurrents &&
                                static_cast<std::int16_t>(e.sequence - io.armed_at_sequence) > 0) {
                         wireSafeStop(bit(CoilFault::ProtocolError),
@@ -690,12 +853,15 @@ void AmplifierDriver::run() {
                         wireSafeStop(bit(CoilFault::WatchdogExpired),
                                      "the amplifier disarmed by itself (its watchdog?): coils "
                                      "commanded to zero; arm again to continue");
-                    } else if (io.armed && now - io.settle_since >= options_.mismatch_settle) {
+                    } else if (io.armed && now - io.settle_since >= options_.mismatch_settle &&
+                               (!io.rendered.playing() || e.sequence == io.status_sequence)) {
+                        const Expectation x = expectation(e.sequence, now);
                         std::optional<std::size_t> bad;
                         for (std::size_t i = 0; i < kCoilCount && !bad; ++i) {
                             const double tol = options_.mismatch_abs_A +
-                                               options_.mismatch_rel * std::abs(io.commanded[i]);
-                            if (std::abs(e.measured_A[i] - io.commanded[i]) > tol)
+                                               options_.mismatch_rel * std::abs(x.current_A[i]) +
+                                               x.spread_A[i];
+                            if (std::abs(e.measured_A[i] - x.current_A[i]) > tol)
                                 bad = i;
                         }
                         io.mismatches = bad ? io.mismatches + 1 : 0;
@@ -703,7 +869,7 @@ void AmplifierDriver::run() {
                             wireSafeStop(bit(CoilFault::OpenOrShortedCoil),
                                          "coil " + std::to_string(*bad + 1) + " measures " +
                                              formatAmps(e.measured_A[*bad]) + " for " +
-                                             formatAmps(io.commanded[*bad]) +
+                                             formatAmps(x.current_A[*bad]) +
                                              " commanded: open or shorted coil" +
                                              (isSerialTransfer(protocol_)
                                                   ? ", or coils.full_scale_A not the board's"

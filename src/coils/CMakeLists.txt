@@ -44,6 +44,7 @@ add_library(microsteer_coils STATIC
   LinuxCustomBaud.cpp
   OpenAmplifier.cpp
   PosixSerialTransport.cpp
+  RenderedWaveform.cpp
   SerialTransferLink.cpp
   V1Link.cpp
 )

@@ -8,12 +8,14 @@
 #include <string>
 #include <vector>
 
+#include "microsteer/coils/CoilDriver.h"
 #include "microsteer/coils/ProtocolV1.h"
 #include "microsteer/core/Coils.h"
 
 namespace microsteer::coils {
 
-enum class LinkRequest { Hello, Arm, Disarm, SetCurrents, Heartbeat, StatusRequest };
+// SetWaveform encodes the waveform last given to stageWaveform() (v1 only; no bytes elsewhere).
+enum class LinkRequest { Hello, Arm, Disarm, SetCurrents, Heartbeat, StatusRequest, SetWaveform };
 
 // How the amplifier tells the host what it does, which decides what "silent" means.
 enum class ReplyModel {
@@ -45,6 +47,8 @@ class LinkProtocol {
     // sequence number used.
     virtual std::uint16_t encode(LinkRequest request, const CoilCurrents_A& currents_A,
                                  std::vector<std::uint8_t>& out) = 0;
+    // What the next LinkRequest::SetWaveform carries (terms toward zero onto the wire's mA).
+    virtual void stageWaveform(const CoilWaveform_A&) {}
     // Whether `request` is answered by exactly one reply (ReplyModel::PerRequest only).
     virtual bool expectsReply(LinkRequest request) const = 0;
     virtual ReplyModel replyModel() const = 0;

@@ -23,7 +23,8 @@ std::uint16_t SerialTransferLink::encode(LinkRequest request, const CoilCurrents
     switch (request) {
         case LinkRequest::Hello:
         case LinkRequest::Arm:
-            return 0;  // the firmware has neither
+        case LinkRequest::SetWaveform:
+            return 0;  // the firmware has none of these (its own rolling slots are not used)
         case LinkRequest::Disarm:
             sent = CoilCurrents_A{};
             break;

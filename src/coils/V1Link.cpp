@@ -2,6 +2,22 @@
 
 namespace microsteer::coils {
 
+namespace {
+
+// Toward zero, like every command: a waveform within a limit stays within it on the wire.
+v1::WaveformInfo waveformInfo(const CoilWaveform_A& w) {
+    v1::WaveformInfo info;
+    info.frequency_mHz = v1::toMillihertz(w.frequency_Hz);
+    for (std::size_t k = 0; k < kCoilCount; ++k) {
+        info.coils[k] = {v1::toMilliampsTowardZero(w.bias_A[k]),
+                         v1::toMilliampsTowardZero(w.cos_A[k]),
+                         v1::toMilliampsTowardZero(w.sin_A[k])};
+    }
+    return info;
+}
+
+}  // namespace
+
 std::uint16_t V1Link::encode(LinkRequest request, const CoilCurrents_A& currents_A,
                              std::vector<std::uint8_t>& out) {
     const std::uint16_t seq = next_sequence_++;
@@ -26,6 +42,13 @@ std::uint16_t V1Link::encode(LinkRequest request, const CoilCurrents_A& currents
             for (std::size_t i = 0; i < kCoilCount; ++i)
                 mA[i] = v1::toMilliampsTowardZero(currents_A[i]);
             v1::appendFrame(out, seq, v1::MessageType::SetCurrents, v1::encodeCurrents(mA));
+            break;
+        }
+        case LinkRequest::SetWaveform: {
+            // The driver checked every term against the limits (<= 1000 A): always encodable.
+            const auto payload = v1::encodeWaveformInfo(waveformInfo(staged_waveform_));
+            v1::appendFrame(out, seq, v1::MessageType::SetWaveform,
+                            payload.value_or(std::vector<std::uint8_t>{}));
             break;
         }
     }

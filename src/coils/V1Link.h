@@ -12,6 +12,7 @@ class V1Link final : public LinkProtocol {
     bool hasWatchdog() const override { return true; }
     std::uint16_t encode(LinkRequest request, const CoilCurrents_A& currents_A,
                          std::vector<std::uint8_t>& out) override;
+    void stageWaveform(const CoilWaveform_A& waveform) override { staged_waveform_ = waveform; }
     bool expectsReply(LinkRequest) const override { return true; }
     ReplyModel replyModel() const override { return ReplyModel::PerRequest; }
     LinkRequest keepAlive() const override { return LinkRequest::Heartbeat; }
@@ -24,6 +25,7 @@ class V1Link final : public LinkProtocol {
     std::vector<v1::Frame> frames_;
     std::uint16_t next_sequence_{1};
     std::uint64_t bad_payloads_{0};
+    CoilWaveform_A staged_waveform_{};
 };
 
 }  // namespace microsteer::coils

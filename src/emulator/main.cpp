@@ -69,7 +69,11 @@ struct Options {
         "  [--open-coil-at S]    coil 1 measures 0 A from S seconds on\n"
         "  [--disconnect-after S] close the pseudo-terminal after S seconds and exit\n"
         "  [--fault-clock start|arm] the S above count from the start (default) or\n"
-        "                        from the host's first ARM\n",
+        "                        from the host's first ARM\n"
+        "  [--amplifier-version 1.0|1.1] v1: 1.0 is an old amplifier without\n"
+        "                        SET_WAVEFORM (NACK unknown type); 1.1 (default) renders it\n"
+        "  [--waveform-unknown yes] NACK SET_WAVEFORM as unknown type though HELLO says\n"
+        "                        1.1 (a firmware that claims more than it has)\n",
         why);
     std::exit(2);
 }
@@ -149,6 +153,15 @@ Options parse(int argc, char** argv) {
             o.open_coil_at_s = number("--open-coil-at", v);
         } else if (a == "--disconnect-after") {
             o.disconnect_after_s = number("--disconnect-after", v);
+        } else if (a == "--amplifier-version") {
+            if (std::string_view(v) != "1.0" && std::string_view(v) != "1.1")
+                usage("--amplifier-version is 1.0 or 1.1");
+            o.config.understands_waveform = std::string_view(v) == "1.1";
+            o.config.version_minor = o.config.understands_waveform ? 1 : 0;
+        } else if (a == "--waveform-unknown") {
+            if (std::string_view(v) != "yes")
+                usage("--waveform-unknown takes yes");
+            o.config.understands_waveform = false;
         } else if (a == "--fault-clock") {
             if (std::string_view(v) != "start" && std::string_view(v) != "arm")
                 usage("--fault-clock is start or arm");

@@ -17,7 +17,12 @@ RotatingFieldRates ratesFor(const FieldModeSettings& s) {
 }  // namespace
 
 FieldModePlayer::FieldModePlayer(const FieldModeSettings& settings)
-    : settings_(settings), generator_(ratesFor(settings)) {}
+    : settings_(settings), generator_(ratesFor(settings)) {
+    // A loop that starts in rolling mode rolls with its settings (without this its target
+    // stayed the generator's default, amplitude 0, until the first SetFieldMode).
+    if (settings.mode == FieldMode::Rolling)
+        generator_.setTarget(openLoopWaveform());
+}
 
 void FieldModePlayer::set(const FieldModeSettings& settings,
                           std::shared_ptr<const FieldScript> script) {

@@ -244,6 +244,7 @@ void LoopCore::shutdown() noexcept {
 
 void LoopCore::disarmBecause(FieldOffReason reason) noexcept {
     coils_.safeStop();
+    device_waveform_.reset();
     if (armed_) {
         // NotArmed here is the loop's own end (shutdown without a fault).
         const bool ended = reason == FieldOffReason::NotArmed;
@@ -304,12 +305,27 @@ bool LoopCore::waitingForFrame(SteadyTime now) {
     // is not refreshed within its lifetime, so a dead loop cannot leave the field on).
     // (The simulated coils, without a watchdog, need no such sign.)
     if (armed_ && frame_watchdog_.enabled()) {
-        if (Result<void> r = coils_.apply(telemetry_.currents_commanded_A); !r) {
+        if (Result<void> r = refreshCommand(); !r) {
             disarmBecause(FieldOffReason::CoilFault);
             commandFailed(r.error());
         }
     }
     return false;
+}
+
+// The newest command again: the waveform the device renders (not re-sent on the wire, only
+// kept alive), or the static currents. A waveform the device has just turned out not to know
+// falls back to the currents sampled at the last frame.
+Result<void> LoopCore::refreshCommand() {
+    if (device_waveform_) {
+        Result<void> r = coils_.applyWaveform(*device_waveform_);
+        if (r || coils_.rendersWaveforms())
+            return r;
+        waveform_unsupported_ = true;
+        device_waveform_.reset();
+        events_.coils("waveform", EventSeverity::Info, r.error().message);
+    }
+    return coils_.apply(telemetry_.currents_commanded_A);
 }
 
 void LoopCore::cameraStalled(SteadyTime now) {
@@ -351,6 +367,7 @@ void LoopCore::selectNearest(const camera::Frame& frame, PixelVec point_px, doub
 }
 
 void LoopCore::commandZero() {
+    device_waveform_.reset();  // the zeros below (SET_CURRENTS) end it on the device
     telemetry_.currents_commanded_A = field_commander_.zero();
     telemetry_.field_commanded_mT = {};
     last_field_mT_ = {};
@@ -507,31 +524,10 @@ const TelemetrySample& LoopCore::steer(const camera::Frame& frame, SteadyTime av
         endCalibration("the field went off (" + std::string(toString(reason)) + ")");
     }
 
-    // 4. Command the coils.
-    // The slew limit counts the source's time between commands, not the wall clock: in
-    // lockstep a simulated frame takes a millisecond of CPU but a frame period of world time.
+    // 4. Command the coils. A rotating field the device renders itself goes as a waveform.
     if (reason == FieldOffReason::None) {
-        const double dt_s = last_command_source_time_s_
-                                ? std::max(0.0, frame.source_time_s - *last_command_source_time_s_)
-                                : 0.0;
-        const auto dt = std::chrono::duration_cast<SteadyClock::duration>(Seconds(dt_s));
-        const coils::CommandedCurrents c = field_commander_.command(desired_mT, dt);
-        if (Result<void> r = coils_.apply(c.currents_A); !r) {
-            commandFailed(r.error());
-            reason = FieldOffReason::CoilFault;
-            t.currents_commanded_A = {};
-            t.field_commanded_mT = {};
-        } else {
-            t.currents_commanded_A = c.currents_A;
-            t.field_commanded_mT = c.achieved_lab_mT;
-            // Closed-loop rolling steers by the rolling heading: that is the "field" whose
-            // angle to the velocity the controller learns as the offset.
-            last_field_mT_ =
-                rolling_to_goal
-                    ? field_modes_.rollingHeadingVector(settings_.control.field_magnitude_mT)
-                    : c.achieved_lab_mT;
-            events_.commanded(c, frame.source_time_s);
-        }
+        const bool rotating = !calibration && (rolling_to_goal || !steersARobot(field_mode));
+        reason = commandField(desired_mT, frame.source_time_s, rotating, rolling_to_goal);
     } else {
         commandZero();
         if (reason != FieldOffReason::ScriptEnded)
@@ -545,6 +541,7 @@ const TelemetrySample& LoopCore::steer(const camera::Frame& frame, SteadyTime av
     const RotatingFieldWaveform* waveform = t.field_on ? field_modes_.rendered() : nullptr;
     t.rolling_alpha_rad = waveform ? waveform->alpha_rad : 0.0;
     t.rolling_frequency_Hz = waveform ? waveform->frequency_Hz : 0.0;
+    t.field_rendering = !waveform ? "" : device_waveform_ ? "device" : "host";
     t.loop_latency_ms = Milliseconds(SteadyClock::now() - available_at).count();
     latencies_.add(t.loop_latency_ms);
 
@@ -558,6 +555,66 @@ const TelemetrySample& LoopCore::steer(const camera::Frame& frame, SteadyTime av
         t.truth_offset_rad = robot.moment_offset_rad;
     }
     return t;
+}
+
+// The slew limit counts the source's time between commands, not the wall clock: in lockstep a
+// simulated frame takes a millisecond of CPU but a frame period of world time.
+FieldOffReason LoopCore::commandField(const FieldVector_mT& desired_mT, double t_s, bool rotating,
+                                      bool rolling_to_goal) {
+    TelemetrySample& t = telemetry_;
+    std::optional<Result<coils::CommandedCurrents>> rendered =
+        rotating ? commandDeviceWaveform() : std::nullopt;
+    if (!rendered) {
+        device_waveform_.reset();
+        const double dt_s =
+            last_command_source_time_s_ ? std::max(0.0, t_s - *last_command_source_time_s_) : 0.0;
+        const auto dt = std::chrono::duration_cast<SteadyClock::duration>(Seconds(dt_s));
+        const coils::CommandedCurrents c = field_commander_.command(desired_mT, dt);
+        Result<void> r = coils_.apply(c.currents_A);
+        rendered =
+            r ? Result<coils::CommandedCurrents>(c) : Result<coils::CommandedCurrents>(r.error());
+    }
+    if (!rendered->ok()) {
+        device_waveform_.reset();
+        commandFailed(rendered->error());
+        t.currents_commanded_A = {};
+        t.field_commanded_mT = {};
+        return FieldOffReason::CoilFault;
+    }
+    const coils::CommandedCurrents& c = rendered->value();
+    t.currents_commanded_A = c.currents_A;
+    t.field_commanded_mT = c.achieved_lab_mT;
+    // Closed-loop rolling steers by the rolling heading: that is the "field" whose angle to
+    // the velocity the controller learns as the offset.
+    last_field_mT_ = rolling_to_goal
+                         ? field_modes_.rollingHeadingVector(settings_.control.field_magnitude_mT)
+                         : c.achieved_lab_mT;
+    events_.commanded(c, t_s);
+    return FieldOffReason::None;
+}
+
+// The rotating field being played, handed to the device to render (one SET_WAVEFORM per
+// change instead of a staircase of one SET_CURRENTS a frame), limited so that every coil's
+// peak stays within its limit. Nothing when no rotating field plays, or when the device
+// renders none: then the caller samples the field. The first "unsupported" (the simulated
+// coils, the lab's firmware, a protocol 1.0 amplifier, or one that answered NACK unknown
+// type) is logged once and the loop samples from then on, for the session.
+std::optional<Result<coils::CommandedCurrents>> LoopCore::commandDeviceWaveform() {
+    const RotatingFieldWaveform* w = field_modes_.rendered();
+    if (!w || waveform_unsupported_)
+        return std::nullopt;
+    const coils::CommandedWaveform cw =
+        field_commander_.commandWaveform(*w, field_modes_.renderedPhase_rad());
+    if (Result<void> r = coils_.applyWaveform(cw.waveform); !r) {
+        if (coils_.rendersWaveforms())
+            return Result<coils::CommandedCurrents>(r.error());
+        waveform_unsupported_ = true;
+        device_waveform_.reset();
+        events_.coils("waveform", EventSeverity::Info, r.error().message);
+        return std::nullopt;
+    }
+    device_waveform_ = cw.waveform;
+    return Result<coils::CommandedCurrents>(cw.now);
 }
 
 FieldOffReason LoopCore::openLoopField(TelemetrySample& t, FieldVector_mT& desired_mT) {

@@ -22,6 +22,10 @@ class WorldMirroringCoils final : public coils::CoilDriver {
     Result<void> apply(const CoilCurrents_A& currents_A) override {
         return amplifier_->apply(currents_A);
     }
+    Result<void> applyWaveform(const CoilWaveform_A& waveform) override {
+        return amplifier_->applyWaveform(waveform);
+    }
+    bool rendersWaveforms() const override { return amplifier_->rendersWaveforms(); }
     void safeStop() noexcept override {
         amplifier_->safeStop();
         world_->setCoilCurrents(CoilCurrents_A{});

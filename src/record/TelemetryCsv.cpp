@@ -50,7 +50,7 @@ std::string telemetryCsvHeader(bool ground_truth) {
         h += ",i" + std::to_string(i) + "_meas_A";
     h += ",target_x_um,target_y_um,node_index,node_count,distance_to_goal_um,mode,phase,armed,"
          "field_on,field_off_reason,offset_deg,offset_confidence,heading_snr,latency_ms,"
-         "field_mode,rolling_alpha_deg,rolling_frequency_Hz";
+         "field_mode,rolling_alpha_deg,rolling_frequency_Hz,field_rendering";
     if (ground_truth)
         h += ",truth_x_um,truth_y_um,truth_heading_deg,truth_offset_deg";
     h += '\n';
@@ -123,6 +123,7 @@ void appendTelemetryCsvRow(const TelemetrySample& s, std::optional<std::uint64_t
     } else {
         emptyCells(line, 2);
     }
+    cell(line, s.field_rendering);
     if (ground_truth) {
         if (s.has_truth) {
             cell(line, s.truth_robot_um.x);

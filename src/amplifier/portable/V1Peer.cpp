@@ -244,7 +244,10 @@ void V1Peer::handle(const V1Frame& f, int64_t now_us) {
             setCurrents(f);
             return;
         case kSetWaveform:
-            setWaveform(f);
+            if (config_.understands_waveform)
+                setWaveform(f);
+            else
+                nack(f, kUnknownType);
             return;
         default:
             nack(f, kUnknownType);

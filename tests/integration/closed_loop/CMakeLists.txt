@@ -10,6 +10,7 @@ microsteer_add_gtest(microsteer_closed_loop_tests
     CameraFrameTest.cpp
     CliFieldModesTest.cpp
     LabFirmwareSteeringTest.cpp
+    DeviceRenderedRollingTest.cpp
     ${PROJECT_SOURCE_DIR}/tests/integration/coils_pty/ChildProcess.cpp
   LIBS microsteer_pipeline
   LABELS integration

@@ -1,5 +1,5 @@
 // SET_WAVEFORM against the real microsteer-amp-emulator over a real pseudo-terminal, in raw
-// protocol v1 frames (the host driver does not send waveforms yet): the emulator renders the
+// protocol v1 frames (the driver's own use is WaveformDriverPtyTest.cpp): the emulator renders the
 // rotating field itself between the host's frames, and its own watchdog ends it. No assertion
 // on the host's timing: the rotation is checked by its geometry, the watchdog on the
 // emulator's own clock, as CoilLinkPtyV1 does.

@@ -9,6 +9,7 @@ microsteer_add_gtest(microsteer_coils_model_tests
     CameraToCoilFrameTest.cpp
     CameraFrameFitTest.cpp
     FieldCommanderTest.cpp
+    FieldCommanderWaveformTest.cpp
     CalibrationFitTest.cpp
     CalibrateCoilsCommandTest.cpp
     CalibrationFullScaleTest.cpp

@@ -33,6 +33,9 @@ struct AmplifierConfig {
     // v1's SET_WAVEFORM: the fastest rotation accepted (either sense). The emulator renders a
     // waveform at its tick, every millisecond, so 100 Hz is ten samples a turn.
     double waveform_max_frequency_Hz{100.0};
+    // False: a protocol 1.0 amplifier (set version_minor to 0 too), which answers SET_WAVEFORM
+    // with NACK unknown type: the host must fall back to one SET_CURRENTS a frame.
+    bool understands_waveform{true};
     // SerialTransfer firmware: the current each coil (host channel order) carries at duty 1,
     // the H-bridge fully on. The host's coils.full_scale_A should say the same.
     CoilCurrents_A full_scale_A{5.0, 5.0, 5.0, 5.0, 5.0, 5.0};

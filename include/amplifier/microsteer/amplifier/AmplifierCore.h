@@ -89,6 +89,8 @@ class AmplifierCore {
     void runLabFirmware(Micros now);
     void log(Micros at, AmplifierEventKind kind, std::string text);
     bool dropThisOne();
+    void logWaveform(const portable::V1Frame& frame, bool accepted);
+    void noteWaveformStopped();
 
     AmplifierConfig config_;
     PeerIo peer_io_{*this};
@@ -104,6 +106,7 @@ class AmplifierCore {
     std::normal_distribution<double> noise_{0.0, 1.0};
 
     bool connected_{false};
+    bool waveform_was_playing_{false};
     std::optional<Micros> last_tick_;
     double temperature_C_{25.0};
 

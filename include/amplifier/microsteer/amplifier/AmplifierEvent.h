@@ -13,7 +13,9 @@ enum class AmplifierEventKind {
     WatchdogZeroed,
     Fault,
     Energised,
-    Zeroed
+    Zeroed,
+    Waveform,  // a SET_WAVEFORM accepted, or the waveform stopped
+    Refused,   // a command refused (NACK)
 };
 
 const char* toString(AmplifierEventKind kind);

@@ -95,6 +95,14 @@ class AmplifierDriver final : public CoilDriver {
 
     Result<void> arm() override;
     Result<void> apply(const CoilCurrents_A& currents_A) override;
+    // Protocol v1 with an amplifier of version 1.1 or later (HELLO): SET_WAVEFORM, sent only
+    // when the waveform differs from the one playing (a refresh only keeps it alive, as
+    // apply() does; HEARTBEAT feeds the amplifier's watchdog meanwhile). Refused, with
+    // rendersWaveforms() false, for the SerialTransfer profiles, a 1.0 amplifier, and once an
+    // amplifier answered SET_WAVEFORM with NACK unknown type (then the caller samples the field
+    // with apply()).
+    Result<void> applyWaveform(const CoilWaveform_A& waveform) override;
+    bool rendersWaveforms() const override;
     void safeStop() noexcept override;
     CoilStatus status() const override;
     std::string describe() const override;
@@ -119,6 +127,10 @@ class AmplifierDriver final : public CoilDriver {
     void run();
     // Takes the HELLO's limits (the effective limit narrows to them); an error refuses it.
     Result<void> acceptHello(const v1::HelloInfo& hello, const std::string& device);
+    // The error applyWaveform() answers with, or nothing when waveforms go out.
+    std::optional<Error> waveformRefusal() const;
+    // The amplifier answered SET_WAVEFORM with NACK unknown type: none from now on.
+    void waveformUnknownToTheAmplifier();
 
     const AmplifierDriverOptions options_;
     const std::string description_;
@@ -137,6 +149,12 @@ class AmplifierDriver final : public CoilDriver {
     Error connection_error_{};
     CoilCurrents_A pending_currents_{};
     bool currents_pending_{false};
+    CoilWaveform_A pending_waveform_{};
+    bool waveform_pending_{false};  // the newest of apply() and applyWaveform() wins
+    // Whether the amplifier renders SET_WAVEFORM: unknown until HELLO, then its version
+    // (>= 1.1) says, until a NACK unknown type says otherwise.
+    enum class WaveformSupport { Unknown, Yes, No } waveform_support_{WaveformSupport::Unknown};
+    std::string waveform_refusal_;
     std::uint64_t arm_requested_{0};
     std::uint64_t arm_done_{0};
     Result<void> arm_result_{};

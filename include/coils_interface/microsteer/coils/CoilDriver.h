@@ -11,6 +11,7 @@
 #include <limits>
 #include <string>
 
+#include "microsteer/core/CoilWaveform.h"
 #include "microsteer/core/Coils.h"
 #include "microsteer/core/CurrentEncoding.h"
 #include "microsteer/core/Result.h"
@@ -63,6 +64,16 @@ class CoilDriver {
     // Sends six currents. Refused (InvalidArgument) while disarmed; the values must already be
     // within limits (the coil layer's limiter guarantees it; drivers check again).
     virtual Result<void> apply(const CoilCurrents_A& currents_A) = 0;
+    // Hands the device a rotating field to render itself, phase-continuously; same rules as
+    // apply() (refused while disarmed; every coil's peak within its limit), and like a command
+    // it lives only while refreshed: call it again (the same waveform is not re-sent) as often
+    // as apply(). apply() ends it. Refused by a device that renders none (the default; the lab's
+    // firmware; an old amplifier, known from its HELLO or from its refusal): then
+    // rendersWaveforms() is false, and the caller samples the field itself, one apply() a frame.
+    virtual Result<void> applyWaveform(const CoilWaveform_A& waveform);
+    // Whether applyWaveform() can be used; false for good once the device said it cannot
+    // (an applyWaveform() refused while this is false means "sample instead", not a fault).
+    virtual bool rendersWaveforms() const { return false; }
     // Zero every coil and disarm. Callable from any thread and any failure path; never throws.
     virtual void safeStop() noexcept = 0;
     // Latest known state (non-blocking).
@@ -76,5 +87,10 @@ class CoilDriver {
   protected:
     CoilDriver() = default;
 };
+
+inline Result<void> CoilDriver::applyWaveform(const CoilWaveform_A&) {
+    return makeError(ErrorCategory::InvalidArgument,
+                     "these coils render no waveform themselves: the loop samples the field");
+}
 
 }  // namespace microsteer::coils

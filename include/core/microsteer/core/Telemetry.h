@@ -54,6 +54,9 @@ struct TelemetrySample {
     std::string_view field_mode{};
     double rolling_alpha_rad{0.0};
     double rolling_frequency_Hz{0.0};
+    // While a rotating field plays, who renders it: "device" (the amplifier, from one
+    // SET_WAVEFORM, phase-continuously) or "host" (sampled once a frame); empty otherwise.
+    std::string_view field_rendering{};
     std::string_view phase{};  // the controller's phase name (a static string)
     bool has_target{false};
     LabVec_um target_um{};  // the point currently steered to (target, node or aim point)

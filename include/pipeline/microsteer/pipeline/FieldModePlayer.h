@@ -48,6 +48,8 @@ class FieldModePlayer {
 
     // The rotating field being rendered, or nullptr when none is (for telemetry).
     const RotatingFieldWaveform* rendered() const;
+    // The rotating field's phase at the last sample (the firmware's ωt).
+    double renderedPhase_rad() const { return generator_.phase_rad(); }
 
   private:
     RotatingFieldWaveform openLoopWaveform() const;

@@ -18,8 +18,8 @@
 #include "microsteer/control/SteeringController.h"
 #include "microsteer/core/ImageToLab.h"
 #include "microsteer/core/Telemetry.h"
-#include "microsteer/pipeline/FrameCalibration.h"
 #include "microsteer/pipeline/FieldModePlayer.h"
+#include "microsteer/pipeline/FrameCalibration.h"
 #include "microsteer/pipeline/FrameRateMeter.h"
 #include "microsteer/pipeline/FrameWatchdog.h"
 #include "microsteer/pipeline/LatencyWindow.h"
@@ -87,6 +87,12 @@ class LoopCore {
     void selectNearest(const camera::Frame& frame, PixelVec point_px, double radius_px);
     void ensureDetections(const camera::Frame& frame);
     void commandZero();
+    // Step 4 of steer(): the field on the coils (a waveform the device renders when
+    // `rotating` and it can, else the sampled field); returns None or CoilFault.
+    FieldOffReason commandField(const FieldVector_mT& desired_mT, double t_s, bool rotating,
+                                bool rolling_to_goal);
+    std::optional<Result<coils::CommandedCurrents>> commandDeviceWaveform();
+    Result<void> refreshCommand();  // the heartbeat's re-send of the newest command
     // Coils already stopped: remember why, for the snapshot and the CLI's exit status.
     void latchFault(FieldOffReason reason, const std::string& message, std::uint32_t flags);
     void disarmBecause(FieldOffReason reason) noexcept;
@@ -140,6 +146,9 @@ class LoopCore {
     control::Goal goal_;  // the current goal, set again after a new selection
     std::optional<double> last_command_source_time_s_;
     FieldVector_mT last_field_mT_{};
+    // The waveform the device renders now (the loop's newest command), if any.
+    std::optional<CoilWaveform_A> device_waveform_;
+    bool waveform_unsupported_{false};  // the device said it renders none: sample, this session
     TelemetrySample telemetry_{};
     LatencyWindow latencies_;
     // Processed frames per second from the frames' own timestamps (the HUD's fps).

@@ -43,6 +43,7 @@ class WaveformGenerator {
     void play(const Waveform& w);
     void stop() { playing_ = false; }
     bool playing() const { return playing_; }
+    int32_t frequency_mHz() const { return waveform_.frequency_mHz; }
 
     // One update `dt_us` after the previous: the phase advances by f · dt (the frequency in
     // force now; the first update after a start renders phase 0), then each coil's current is

@@ -58,8 +58,12 @@ struct V1PeerConfig {
     int64_t watchdog_us;
     double slew_A_per_s;
     // A SET_WAVEFORM faster than this (either sense) is refused (NACK over limit): the peer
-    // renders at its tick rate and needs several ticks a turn.
-    int32_t waveform_max_frequency_mHz;
+    // renders at its tick rate and needs several ticks a turn. 100 Hz: ten updates a turn at
+    // a 1 ms tick (the emulator's and microsteer_mega's).
+    int32_t waveform_max_frequency_mHz = 100000;
+    // False: a protocol 1.0 amplifier, which knows no SET_WAVEFORM (NACK unknown type, and it
+    // keeps what it was doing); the emulator's --amplifier-version 1.0 tests a host against it.
+    bool understands_waveform = true;
 };
 
 class V1Peer : private V1FrameSink {
@@ -85,6 +89,7 @@ class V1Peer : private V1FrameSink {
     double output_A(size_t coil) const { return output_A_[coil]; }
     double setpoint_A(size_t coil) const { return setpoint_A_[coil]; }
     bool waveformPlaying() const { return waveform_.playing(); }
+    uint16_t lastAppliedSequence() const { return last_applied_sequence_; }
     const WaveformGenerator& waveform() const { return waveform_; }
     const V1ParserStats& parserStats() const { return parser_.stats(); }
 
