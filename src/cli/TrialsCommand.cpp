@@ -82,14 +82,7 @@ void readMagneticOptions(const ArgParser& p, TrialConfig& config) {
     }
 }
 
-}  // namespace
-
-int trialsCommand(const CommandArgs& args, std::ostream& out, std::ostream& err) {
-    ArgParser p("trials",
-                "Runs whole closed loops in the simulated world as fast as the CPU allows,\n"
-                "through the real tracker (never ground truth), and prints one summary table.\n"
-                "Task 'target': reach a point --distance-um away, then hold for 10 s.\n"
-                "Task 'path': follow a drawn-like S curve spanning 150 um. See docs/control.md.");
+void declareTrialsOptions(ArgParser& p) {
     p.option("task", "target|path", "which task", "target")
         .option("controller", "paper|paper-as-coded|adaptive", "which controller", "adaptive")
         .option("mode", "closed-loop|rolling",
@@ -130,10 +123,24 @@ int trialsCommand(const CommandArgs& args, std::ostream& out, std::ostream& err)
         .flag("verbose",
               "one line per trial on stderr as it ends, after its device events (connect, arm, "
               "limit hits, stop; the progress line on a terminal is shown either way)");
-    if (!p.parse(args, out))
-        return 0;
+}
 
-    TrialConfig config;
+double positiveOption(const ArgParser& p, const char* name) {
+    const double v = p.getDouble(name);
+    if (v <= 0.0)
+        throw UsageError(std::string("trials: --") + name + " must be positive");
+    return v;
+}
+
+double nonNegativeOption(const ArgParser& p, const char* name) {
+    const double v = p.getDouble(name);
+    if (v < 0.0)
+        throw UsageError(std::string("trials: --") + name + " must be >= 0");
+    return v;
+}
+
+// --task and --controller.
+void readTaskOptions(const ArgParser& p, TrialConfig& config) {
     const std::string task = p.get("task");
     if (task == "target")
         config.task = TrialTask::Target;
@@ -147,8 +154,10 @@ int trialsCommand(const CommandArgs& args, std::ostream& out, std::ostream& err)
         throw UsageError("trials: --controller must be paper, paper-as-coded or adaptive, got '" +
                          mode + "'");
     config.mode = *parsed;
-    readMagneticOptions(p, config);
-    const std::string magnetic = p.get("magnetic");
+}
+
+// --mode, --trials and --seed.
+void readRunOptions(const ArgParser& p, TrialConfig& config) {
     const std::string field_mode = p.get("mode");
     if (field_mode != "closed-loop" && field_mode != "rolling")
         throw UsageError("trials: --mode must be closed-loop or rolling, got '" + field_mode + "'");
@@ -161,127 +170,162 @@ int trialsCommand(const CommandArgs& args, std::ostream& out, std::ostream& err)
     if (seed < 0)
         throw UsageError("trials: --seed must be non-negative");
     config.seed = static_cast<std::uint64_t>(seed);
-    auto positive = [&](const char* name) {
-        const double v = p.getDouble(name);
-        if (v <= 0.0)
-            throw UsageError(std::string("trials: --") + name + " must be positive");
-        return v;
-    };
-    auto nonNegative = [&](const char* name) {
-        const double v = p.getDouble(name);
-        if (v < 0.0)
-            throw UsageError(std::string("trials: --") + name + " must be >= 0");
-        return v;
-    };
-    config.speed_um_s = positive("speed-um-s");
+}
+
+// The simulated robot, camera and coils: --speed-um-s .. --calibrate-frame.
+void readWorldOptions(const ArgParser& p, TrialConfig& config) {
+    config.speed_um_s = positiveOption(p, "speed-um-s");
     config.offset_drift_deg_per_min = p.getDouble("offset-drift-deg-min");
-    config.offset_walk_deg_per_min = nonNegative("offset-walk-deg-min");
-    config.noise_scale = nonNegative("noise-scale");
-    config.fps = positive("fps");
-    config.latency_ms = nonNegative("latency-ms");
+    config.offset_walk_deg_per_min = nonNegativeOption(p, "offset-walk-deg-min");
+    config.noise_scale = nonNegativeOption(p, "noise-scale");
+    config.fps = positiveOption(p, "fps");
+    config.latency_ms = nonNegativeOption(p, "latency-ms");
     const long long distractors = p.getInt("distractors");
     if (distractors < 0 || distractors > 200)
         throw UsageError("trials: --distractors must be in 0..200");
     config.distractors = static_cast<int>(distractors);
-    config.distance_um = positive("distance-um");
+    config.distance_um = positiveOption(p, "distance-um");
     config.camera_rotation_deg = p.getDouble("camera-rotation-deg");
     if (!(std::abs(config.camera_rotation_deg) <= 360.0))
         throw UsageError("trials: --camera-rotation-deg must be in -360..360");
     config.camera_mirror = p.given("camera-mirror");
     config.calibrate_frame = p.given("calibrate-frame");
-    config.rolling_frequency_Hz = positive("rolling-frequency-hz");
-    config.rolling_amplitude_mT = positive("rolling-amplitude-mt");
+}
+
+// --rolling-frequency-hz and --rolling-amplitude-mt; read after --fps, which bounds the first.
+void readRollingOptions(const ArgParser& p, TrialConfig& config) {
+    config.rolling_frequency_Hz = positiveOption(p, "rolling-frequency-hz");
+    config.rolling_amplitude_mT = positiveOption(p, "rolling-amplitude-mt");
     if (config.rolling && 2.0 * config.rolling_frequency_Hz >= config.fps)
         throw UsageError(
             "trials: --rolling-frequency-hz must be below half of --fps (the loop "
             "renders the field once per frame)");
     if (config.rolling_amplitude_mT > 50.0)
         throw UsageError("trials: --rolling-amplitude-mt must be at most 50");
+}
+
+// Everything the trials command was asked for, checked, in the order the options are read
+// (so that of two bad options the same one is named first).
+struct TrialsRequest {
+    TrialConfig config;
+    // As given, for the summary's header.
+    std::string task;
+    std::string controller;
+    std::string magnetic;
+    long long jobs = 1;
+    bool verbose = false;
+};
+
+TrialsRequest readTrialsRequest(const ArgParser& p) {
+    TrialsRequest request;
+    TrialConfig& config = request.config;
+    readTaskOptions(p, config);
+    readMagneticOptions(p, config);
+    readRunOptions(p, config);
+    readWorldOptions(p, config);
+    readRollingOptions(p, config);
     const std::optional<sim::WorldPreset> world = sim::parseWorldPreset(p.get("world"));
     if (!world)
         throw UsageError("trials: --world must be default or realistic, got '" + p.get("world") +
                          "'");
     config.world = *world;
-    const long long jobs = p.getInt("jobs");
-    if (jobs < 1 || jobs > 64)
+    request.jobs = p.getInt("jobs");
+    if (request.jobs < 1 || request.jobs > 64)
         throw UsageError("trials: --jobs must be in 1..64");
+    request.task = p.get("task");
+    request.controller = p.get("controller");
+    request.magnetic = p.get("magnetic");
+    request.verbose = p.given("verbose");
+    return request;
+}
 
-    std::vector<TrialResult> results(static_cast<std::size_t>(config.trials));
-    std::vector<double> latencies;
+// What the trials produced: one result a trial, every frame's loop latency, and the first
+// error that stopped them (empty when none did).
+struct TrialRuns {
+    std::vector<TrialResult> results;
+    std::vector<double> latencies_ms;
+    std::string failure;
+};
+
+// --verbose: the trial's device events, then one line on how it ended.
+void printTrialEnd(int index, const TrialResult& r, const std::shared_ptr<DeviceEventLog>& events,
+                   SteadyTime trial_start, ProgressLine& progress) {
+    EventPrinter printer(events, "trial " + std::to_string(index) + ": ", true, trial_start);
+    printer.printNew([&](const std::string& line) { progress.print(line); });
+    std::ostringstream line;
+    line << "trial " << r.index << " (seed " << r.seed
+         << "): " << (r.success ? "success" : "failed: " + r.failure) << ", " << std::fixed
+         << std::setprecision(1) << r.arrival_s << " s, " << r.frames << " frames";
+    progress.print(line.str());
+}
+
+// Runs the trials on `jobs` threads, each taking the next trial index until none is left
+// or one trial throws.
+TrialRuns runTrials(const TrialsRequest& request, std::ostream& err) {
+    const TrialConfig& config = request.config;
+    TrialRuns runs;
+    runs.results.resize(static_cast<std::size_t>(config.trials));
     std::mutex latencies_mutex;
     std::atomic<int> next{0};
-    std::string failure;
     std::mutex failure_mutex;
     // On stderr, so that the table or the JSON on stdout stays clean.
     ProgressLine progress(err, "trials", static_cast<std::uint64_t>(config.trials),
                           ProgressLine::isTerminal(STDERR_FILENO));
-    const bool verbose = p.given("verbose");
     auto worker = [&] {
         std::vector<double> mine;
         for (int i = next++; i < config.trials; i = next++) {
             try {
-                const auto events = verbose ? std::make_shared<DeviceEventLog>() : nullptr;
+                const auto events = request.verbose ? std::make_shared<DeviceEventLog>() : nullptr;
                 const SteadyTime trial_start = SteadyClock::now();
-                const TrialResult& r = results[static_cast<std::size_t>(i)] =
+                const TrialResult& r = runs.results[static_cast<std::size_t>(i)] =
                     pipeline::runTrial(config, i, mine, events);
-                if (verbose) {
-                    EventPrinter printer(events, "trial " + std::to_string(i) + ": ", true,
-                                         trial_start);
-                    printer.printNew([&](const std::string& line) { progress.print(line); });
-                    std::ostringstream line;
-                    line << "trial " << r.index << " (seed " << r.seed
-                         << "): " << (r.success ? "success" : "failed: " + r.failure) << ", "
-                         << std::fixed << std::setprecision(1) << r.arrival_s << " s, " << r.frames
-                         << " frames";
-                    progress.print(line.str());
-                }
+                if (request.verbose)
+                    printTrialEnd(i, r, events, trial_start, progress);
                 progress.advance();
             } catch (const std::exception& e) {
                 std::lock_guard lock(failure_mutex);
-                failure = e.what();
+                runs.failure = e.what();
                 next = config.trials;
             }
         }
         std::lock_guard lock(latencies_mutex);
-        latencies.insert(latencies.end(), mine.begin(), mine.end());
+        runs.latencies_ms.insert(runs.latencies_ms.end(), mine.begin(), mine.end());
     };
     std::vector<std::thread> pool;
-    for (long long j = 0; j < jobs; ++j)
+    for (long long j = 0; j < request.jobs; ++j)
         pool.emplace_back(worker);
     for (std::thread& t : pool)
         t.join();
     progress.finish();
-    if (!failure.empty()) {
-        err << "microsteer-cli trials: " << failure << "\n";
-        return 1;
-    }
-    if (p.given("csv"))
-        writeCsv(p.get("csv"), results);
-    const TrialSummary s = pipeline::summarize(config, results, latencies);
+    return runs;
+}
 
-    if (p.given("json")) {
-        nlohmann::json j;
-        j["task"] = task;
-        j["controller"] = mode;
-        j["magnetic"] = magnetic;
-        j["field_mT"] = pipeline::trialFieldMagnitude_mT(config);
-        j["world"] = std::string(sim::worldPresetName(config.world));
-        j["trials"] = s.trials;
-        j["success_rate"] = s.success_rate;
-        j["time_ratio_median"] = orNull(s.time_ratio_median);
-        j["time_ratio_p90"] = orNull(s.time_ratio_p90);
-        j["hold_radius_um_median"] = orNull(s.hold_radius_um_median);
-        j["path_rms_um"] = orNull(s.path_rms_um);
-        j["path_completion_s_median"] = orNull(s.path_completion_s_median);
-        j["latency_ms_median"] = s.latency_ms_median;
-        j["latency_ms_p99"] = s.latency_ms_p99;
-        j["stopped_by_handedness_check"] = s.stopped_by_handedness_check;
-        out << j.dump() << "\n";
-        return 0;
-    }
-    out << "task " << task << ", controller " << mode << ", magnetic " << magnetic << " at "
-        << pipeline::trialFieldMagnitude_mT(config) << " mT, " << s.trials << " trials, seed "
-        << config.seed << "\n";
+void printJsonSummary(std::ostream& out, const TrialsRequest& request, const TrialSummary& s) {
+    const TrialConfig& config = request.config;
+    nlohmann::json j;
+    j["task"] = request.task;
+    j["controller"] = request.controller;
+    j["magnetic"] = request.magnetic;
+    j["field_mT"] = pipeline::trialFieldMagnitude_mT(config);
+    j["world"] = std::string(sim::worldPresetName(config.world));
+    j["trials"] = s.trials;
+    j["success_rate"] = s.success_rate;
+    j["time_ratio_median"] = orNull(s.time_ratio_median);
+    j["time_ratio_p90"] = orNull(s.time_ratio_p90);
+    j["hold_radius_um_median"] = orNull(s.hold_radius_um_median);
+    j["path_rms_um"] = orNull(s.path_rms_um);
+    j["path_completion_s_median"] = orNull(s.path_completion_s_median);
+    j["latency_ms_median"] = s.latency_ms_median;
+    j["latency_ms_p99"] = s.latency_ms_p99;
+    j["stopped_by_handedness_check"] = s.stopped_by_handedness_check;
+    out << j.dump() << "\n";
+}
+
+void printSummaryTable(std::ostream& out, const TrialsRequest& request, const TrialSummary& s) {
+    const TrialConfig& config = request.config;
+    out << "task " << request.task << ", controller " << request.controller << ", magnetic "
+        << request.magnetic << " at " << pipeline::trialFieldMagnitude_mT(config) << " mT, "
+        << s.trials << " trials, seed " << config.seed << "\n";
     out << std::left << std::setw(34) << "success rate" << cell(s.success_rate * 100.0, 1) << " %\n"
         << std::setw(34) << "time / straight-line, median" << cell(s.time_ratio_median, 3) << "\n"
         << std::setw(34) << "time / straight-line, p90" << cell(s.time_ratio_p90, 3) << "\n"
@@ -293,6 +337,11 @@ int trialsCommand(const CommandArgs& args, std::ostream& out, std::ostream& err)
         << std::setw(34) << "loop latency ms, p99" << cell(s.latency_ms_p99, 3) << "\n"
         << std::setw(34) << "stopped by the handedness check" << s.stopped_by_handedness_check
         << "\n";
+}
+
+// Under the table: what calibrate-frame found in each trial, and why each failed trial failed.
+void printTrialNotes(std::ostream& out, const TrialConfig& config,
+                     const std::vector<TrialResult>& results) {
     for (const TrialResult& r : results) {
         if (config.calibrate_frame && r.failure.rfind("calibrate-frame", 0) != 0)
             out << "  trial " << r.index << ": calibrate-frame found " << std::fixed
@@ -303,6 +352,36 @@ int trialsCommand(const CommandArgs& args, std::ostream& out, std::ostream& err)
         if (!r.success)
             out << "  trial " << r.index << " (seed " << r.seed << "): " << r.failure << "\n";
     }
+}
+
+}  // namespace
+
+int trialsCommand(const CommandArgs& args, std::ostream& out, std::ostream& err) {
+    ArgParser p("trials",
+                "Runs whole closed loops in the simulated world as fast as the CPU allows,\n"
+                "through the real tracker (never ground truth), and prints one summary table.\n"
+                "Task 'target': reach a point --distance-um away, then hold for 10 s.\n"
+                "Task 'path': follow a drawn-like S curve spanning 150 um. See docs/control.md.");
+    declareTrialsOptions(p);
+    if (!p.parse(args, out))
+        return 0;
+    const TrialsRequest request = readTrialsRequest(p);
+
+    const TrialRuns runs = runTrials(request, err);
+    if (!runs.failure.empty()) {
+        err << "microsteer-cli trials: " << runs.failure << "\n";
+        return 1;
+    }
+    if (p.given("csv"))
+        writeCsv(p.get("csv"), runs.results);
+    const TrialSummary s = pipeline::summarize(request.config, runs.results, runs.latencies_ms);
+
+    if (p.given("json")) {
+        printJsonSummary(out, request, s);
+        return 0;
+    }
+    printSummaryTable(out, request, s);
+    printTrialNotes(out, request.config, runs.results);
     return 0;
 }
 
