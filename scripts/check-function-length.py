@@ -24,6 +24,7 @@ import sys
 
 EXEMPTION = re.compile(r"function-length:\s*\S")
 CLASS_KEYWORDS = {"class", "struct", "union"}
+ACCESS_WORDS = {"public", "protected", "private", "slots", "signals", "Q_SLOTS", "Q_SIGNALS"}
 
 
 class Token:
@@ -236,6 +237,10 @@ class Parser:
                 head.append(Token(t + "...", tok.line))
                 i = end
                 continue
+            if t == ":" and head and all(h.text in ACCESS_WORDS for h in head):
+                head = []  # `public:`, `private slots:`: not part of the next declaration
+                i += 1
+                continue
             if t == ":" and head and head[-1].text.endswith("...") and head[-1].text[0] == "(":
                 in_initializer_list = True
             if t == "{":
@@ -284,7 +289,7 @@ class Parser:
             return "other"  # a bare block
         if "namespace" in words[:3] or (words[0] == "extern" and words[1:] == ['""']):
             return "scope"
-        if "=" in words:
+        if "=" in self.without_operator_names(words):
             return "other"
         if words[0] == "enum" or (words[0] == "typedef" and "enum" in words):
             return "other"
@@ -297,6 +302,21 @@ class Parser:
         if in_initializer_list and words[-1] not in ("(...", "{...}"):
             return "other"  # `member_{...}` inside a constructor's initializer list
         return "function"
+
+    @staticmethod
+    def without_operator_names(words):
+        """words without the symbols of `operator=`, `operator==` etc., up to its `(`."""
+        kept = []
+        in_operator_name = False
+        for w in words:
+            if w == "operator":
+                in_operator_name = True
+            elif in_operator_name and w == "(...":
+                in_operator_name = kept[-1] != "operator"  # `operator()(` goes on to its `(`
+            elif in_operator_name:
+                continue
+            kept.append(w)
+        return kept
 
     @staticmethod
     def first_line(head):
