@@ -131,28 +131,30 @@ void setUpRolling(const TrialConfig& config, double coil_rotation_rad, PipelineS
     settings.field.rolling_frequency_Hz = config.rolling_frequency_Hz;
 }
 
-}  // namespace
-
-TrialResult runTrial(const TrialConfig& config, int index, std::vector<double>& latencies_ms,
-                     std::shared_ptr<DeviceEventLog> events) {
+void checkTrialConfig(const TrialConfig& config) {
     if (config.speed_um_s <= 0.0 && !config.rolling)
         throw std::invalid_argument("speed must be positive");
     if (config.rolling && !(config.rolling_frequency_Hz > 0.0 && config.rolling_amplitude_mT > 0.0))
         throw std::invalid_argument("rolling needs a positive frequency and amplitude");
     if (config.fps <= 0.0)
         throw std::invalid_argument("fps must be positive");
-    TrialResult result;
-    result.index = index;
-    result.seed = config.seed + static_cast<std::uint64_t>(index);
+}
 
-    // The geometry of this trial, drawn from its own seed (the world has its own stream).
-    std::mt19937_64 rng(result.seed * 0x9E3779B97F4A7C15ULL + 17);
-    std::uniform_real_distribution<double> angle(-kPi, kPi);
+// The random angles of one trial's geometry, drawn from its own seed (the world has its own
+// stream). The order of the draws is part of each seed's trial: keep it.
+struct TrialAngles {
+    explicit TrialAngles(std::uint64_t seed) : rng(seed * 0x9E3779B97F4A7C15ULL + 17) {}
+    double next() { return angle(rng); }
 
-    PipelineSettings settings;
-    sim::SimulationSettings& world = settings.simulation;
+    std::mt19937_64 rng;
+    std::uniform_real_distribution<double> angle{-kPi, kPi};
+};
+
+// The simulated world of one trial, from its config and seed.
+void setUpWorld(const TrialConfig& config, std::uint64_t seed, double start_heading_rad,
+                sim::SimulationSettings& world) {
     sim::applyWorldPreset(config.world, world);
-    world.seed = result.seed;
+    world.seed = seed;
     world.width_px = config.width_px;
     world.height_px = config.height_px;
     world.um_per_px = config.um_per_px;
@@ -165,19 +167,19 @@ TrialResult runTrial(const TrialConfig& config, int index, std::vector<double>& 
     world.distractor_count = config.distractors;
     world.magnetic_model = config.magnetic_model;
     world.realtime = false;
-    world.start_heading_deg = radToDeg(angle(rng));
+    world.start_heading_deg = radToDeg(start_heading_rad);
     world.camera_rotation_deg = config.camera_rotation_deg;
     world.camera_mirror = config.camera_mirror;
-    const ImageToLab image_to_lab = world.imageToLab();
-    const LabVec_um centre =
-        image_to_lab.toLab(PixelVec{(config.width_px - 1) / 2.0, (config.height_px - 1) / 2.0});
+}
 
+// The controller (and, for rolling trials, the field mode and the turned coils).
+void setUpControl(const TrialConfig& config, TrialAngles& angles, PipelineSettings& settings,
+                  TrialResult& result) {
     settings.control = control::ControllerSettings::forMode(config.mode);
     settings.control.planner_enabled = false;
-    const double speed_um_s = config.rolling ? rollingSpeed_um_s(config) : config.speed_um_s;
     if (config.rolling) {
         // Drawn only for rolling trials, so the other trials' geometry stays as it was.
-        const double coil_rotation_rad = angle(rng);
+        const double coil_rotation_rad = angles.next();
         setUpRolling(config, coil_rotation_rad, settings);
         // The rolling heading comes out turned by the coil rotation; the controller's offset
         // (angle of the commanded heading minus angle of the velocity) is its negative.
@@ -187,18 +189,31 @@ TrialResult runTrial(const TrialConfig& config, int index, std::vector<double>& 
     settings.control.field_magnitude_mT = trialFieldMagnitude_mT(config);
     // The experimenter knows the kind of bead: an induced moment is known only modulo 180 deg.
     settings.control.axial_offset = induced && config.axial_offset_when_induced;
+}
 
-    // The task: a target at a fixed distance in a random direction that stays in view, or an
-    // S curve through the centre.
-    std::vector<LabVec_um> drawn_path;
+// Where a trial's task is, in the image's lab coordinates.
+struct TaskGeometry {
+    std::vector<LabVec_um> drawn_path;  // path task only
     LabVec_um target{};
-    LabVec_um start = centre;
+    LabVec_um start{};
+};
+
+// The task: a target at a fixed distance in a random direction that stays in view, or an
+// S curve through the centre. Sets the trial's straight-line time.
+TaskGeometry placeTask(const TrialConfig& config, const ImageToLab& image_to_lab,
+                       TrialAngles& angles, TrialResult& result) {
+    const double speed_um_s = config.rolling ? rollingSpeed_um_s(config) : config.speed_um_s;
+    const LabVec_um centre =
+        image_to_lab.toLab(PixelVec{(config.width_px - 1) / 2.0, (config.height_px - 1) / 2.0});
+    TaskGeometry task;
+    task.start = centre;
     const double margin_um = 15.0;
     if (config.task == TrialTask::Target) {
         bool placed = false;
         for (int attempt = 0; attempt < 200 && !placed; ++attempt) {
-            target = centre + LabVec_um::fromAngle(angle(rng), config.distance_um);
-            placed = insideView(target, image_to_lab, config.width_px, config.height_px, margin_um);
+            task.target = centre + LabVec_um::fromAngle(angles.next(), config.distance_um);
+            placed =
+                insideView(task.target, image_to_lab, config.width_px, config.height_px, margin_um);
         }
         if (!placed)
             throw std::invalid_argument("the target distance does not fit in the view");
@@ -206,60 +221,68 @@ TrialResult runTrial(const TrialConfig& config, int index, std::vector<double>& 
     } else {
         bool placed = false;
         for (int attempt = 0; attempt < 200 && !placed; ++attempt) {
-            const double direction = angle(rng);
-            start = centre - LabVec_um::fromAngle(direction, config.path_span_um / 2.0);
-            drawn_path = sCurve(start, direction, config.path_span_um, config.path_amplitude_um);
-            placed = std::all_of(drawn_path.begin(), drawn_path.end(), [&](LabVec_um p) {
+            const double direction = angles.next();
+            task.start = centre - LabVec_um::fromAngle(direction, config.path_span_um / 2.0);
+            task.drawn_path =
+                sCurve(task.start, direction, config.path_span_um, config.path_amplitude_um);
+            placed = std::all_of(task.drawn_path.begin(), task.drawn_path.end(), [&](LabVec_um p) {
                 return insideView(p, image_to_lab, config.width_px, config.height_px, margin_um);
             });
         }
         if (!placed)
             throw std::invalid_argument("the path does not fit in the view");
-        target = drawn_path.back();
-        result.straight_line_s = polylineLength_um(drawn_path) / speed_um_s;
+        task.target = task.drawn_path.back();
+        result.straight_line_s = polylineLength_um(task.drawn_path) / speed_um_s;
     }
-    // The task is drawn in the image; the world places the robot in the coil axes.
-    world.start_position_um = world.cameraMount().toWorld(start);
+    return task;
+}
 
-    Result<Devices> devices = openDevices(settings, {}, std::move(events));
-    if (!devices)
-        throw std::invalid_argument(devices.error().message);
-    LockstepRunner runner(std::move(devices.value()), settings);
-
-    // The first frame: "click" the robot where the experimenter sees it, arm, give the task.
-    if (Result<void> r = runner.step(); !r) {
-        result.failure = "no first frame: " + r.error().message;
-        return result;
-    }
+// The first frame: "click" the robot where the experimenter sees it, (calibrate the frame,)
+// arm, give the task. Returns why the trial cannot start, empty when it started.
+std::string startTask(const TrialConfig& config, const PipelineSettings& settings,
+                      const ImageToLab& image_to_lab, const TaskGeometry& task,
+                      LockstepRunner& runner, TrialResult& result) {
+    if (Result<void> r = runner.step(); !r)
+        return "no first frame: " + r.error().message;
     const GroundTruth& truth0 = *runner.lastFrame()->ground_truth;
     if (!config.rolling)
         result.true_offset_deg = radToDeg(truth0.particles.front().moment_offset_rad);
-    const double diameter_px = image_to_lab.toPixels(2.0 * world.bead_radius_um);
+    const double diameter_px = image_to_lab.toPixels(2.0 * settings.simulation.bead_radius_um);
     runner.post(SelectRobotAt{image_to_lab.toPixels(truth0.particles.front().position_um),
                               2.0 * diameter_px});
     if (config.calibrate_frame) {
-        if (std::string failed = calibrateFrameFirst(runner, settings, result); !failed.empty()) {
-            result.failure = failed;
-            return result;
-        }
+        if (std::string failed = calibrateFrameFirst(runner, settings, result); !failed.empty())
+            return failed;
         // The clock starts now, from where the calibration left the robot.
         if (config.task == TrialTask::Target)
             result.straight_line_s =
-                (runner.lastFrame()->ground_truth->particles.front().position_um - target).norm() /
+                (runner.lastFrame()->ground_truth->particles.front().position_um - task.target)
+                    .norm() /
                 config.speed_um_s;
     }
     runner.post(Arm{});
     if (config.task == TrialTask::Target)
-        runner.post(SetTarget{target});
+        runner.post(SetTarget{task.target});
     else
-        runner.post(SetPath{drawn_path});
+        runner.post(SetPath{task.drawn_path});
+    return {};
+}
 
-    const double t0 = runner.lastFrame()->source_time_s;
-    const double deadline_s = config.timeout_factor * result.straight_line_s;
-    std::optional<double> arrived_at;
+// What the frames of a running trial have shown so far.
+struct TrialObservations {
+    std::optional<double> arrived_at;  // seconds after the task was given
     std::vector<double> hold_distances;
     std::vector<double> latencies;
-    bool following = config.task == TrialTask::Path;
+    bool following = false;  // a path trial before the path's end
+};
+
+// Steps the loop until the trial ends: arrived (and held, for a target), stopped, lost, or
+// out of time. A failure is written to `result`.
+void runTask(const TrialConfig& config, const TaskGeometry& task, LockstepRunner& runner,
+             TrialResult& result, TrialObservations& seen) {
+    const double t0 = runner.lastFrame()->source_time_s;
+    const double deadline_s = config.timeout_factor * result.straight_line_s;
+    seen.following = config.task == TrialTask::Path;
     while (true) {
         if (Result<void> r = runner.step(); !r) {
             result.failure = "source ended: " + r.error().message;
@@ -267,10 +290,10 @@ TrialResult runTrial(const TrialConfig& config, int index, std::vector<double>& 
         }
         ++result.frames;
         const TelemetrySample& t = runner.telemetry();
-        latencies.push_back(t.loop_latency_ms);
+        seen.latencies.push_back(t.loop_latency_ms);
         const double elapsed = runner.lastFrame()->source_time_s - t0;
         const LabVec_um robot = runner.lastFrame()->ground_truth->particles.front().position_um;
-        const double to_target = (robot - target).norm();
+        const double to_target = (robot - task.target).norm();
 
         if (const auto& fault = runner.core().fault()) {
             result.stopped_by = std::string(toString(fault->reason));
@@ -281,23 +304,23 @@ TrialResult runTrial(const TrialConfig& config, int index, std::vector<double>& 
             result.failure = "the tracker lost the robot";
             break;
         }
-        if (following) {
-            const double cross_track = distanceToPolyline_um(robot, drawn_path);
+        if (seen.following) {
+            const double cross_track = distanceToPolyline_um(robot, task.drawn_path);
             result.path_squared_error_sum_um2 += cross_track * cross_track;
             ++result.path_samples;
             const bool at_end =
                 t.phase == std::string_view("holding") || t.phase == std::string_view("done");
             if (at_end && to_target <= config.arrival_um + 5.0)
-                following = false;
+                seen.following = false;
         }
-        if (!arrived_at && !following && to_target <= config.arrival_um) {
-            arrived_at = elapsed;
+        if (!seen.arrived_at && !seen.following && to_target <= config.arrival_um) {
+            seen.arrived_at = elapsed;
         }
-        if (arrived_at) {
+        if (seen.arrived_at) {
             // A path trial ends at the path's end; a target trial measures the hold first.
-            if (config.task == TrialTask::Path || elapsed - *arrived_at >= config.hold_s)
+            if (config.task == TrialTask::Path || elapsed - *seen.arrived_at >= config.hold_s)
                 break;
-            hold_distances.push_back(to_target);
+            seen.hold_distances.push_back(to_target);
         } else if (elapsed > deadline_s) {
             std::ostringstream why;
             why << "not there within " << config.timeout_factor << "x the straight-line time";
@@ -305,19 +328,56 @@ TrialResult runTrial(const TrialConfig& config, int index, std::vector<double>& 
             break;
         }
     }
+}
 
+// The trial's figures, from what its frames showed.
+void scoreTrial(const LockstepRunner& runner, const TrialObservations& seen, TrialResult& result,
+                std::vector<double>& latencies_ms) {
     result.final_offset_estimate_deg = radToDeg(runner.telemetry().offset_estimate_rad);
     if (result.path_samples > 0)
         result.path_rms_um = std::sqrt(result.path_squared_error_sum_um2 / result.path_samples);
-    if (arrived_at && result.failure.empty()) {
+    if (seen.arrived_at && result.failure.empty()) {
         result.success = true;
-        result.arrival_s = *arrived_at;
-        result.time_ratio = *arrived_at / result.straight_line_s;
-        result.hold_radius_um = quantile(hold_distances, 0.5);
+        result.arrival_s = *seen.arrived_at;
+        result.time_ratio = *seen.arrived_at / result.straight_line_s;
+        result.hold_radius_um = quantile(seen.hold_distances, 0.5);
     }
-    result.latency_ms_median = quantile(latencies, 0.5);
-    result.latency_ms_p99 = quantile(latencies, 0.99);
-    latencies_ms.insert(latencies_ms.end(), latencies.begin(), latencies.end());
+    result.latency_ms_median = quantile(seen.latencies, 0.5);
+    result.latency_ms_p99 = quantile(seen.latencies, 0.99);
+    latencies_ms.insert(latencies_ms.end(), seen.latencies.begin(), seen.latencies.end());
+}
+
+}  // namespace
+
+TrialResult runTrial(const TrialConfig& config, int index, std::vector<double>& latencies_ms,
+                     std::shared_ptr<DeviceEventLog> events) {
+    checkTrialConfig(config);
+    TrialResult result;
+    result.index = index;
+    result.seed = config.seed + static_cast<std::uint64_t>(index);
+    TrialAngles angles(result.seed);
+
+    PipelineSettings settings;
+    sim::SimulationSettings& world = settings.simulation;
+    setUpWorld(config, result.seed, angles.next(), world);
+    const ImageToLab image_to_lab = world.imageToLab();
+    setUpControl(config, angles, settings, result);
+    const TaskGeometry task = placeTask(config, image_to_lab, angles, result);
+    // The task is drawn in the image; the world places the robot in the coil axes.
+    world.start_position_um = world.cameraMount().toWorld(task.start);
+
+    Result<Devices> devices = openDevices(settings, {}, std::move(events));
+    if (!devices)
+        throw std::invalid_argument(devices.error().message);
+    LockstepRunner runner(std::move(devices.value()), settings);
+    if (std::string failed = startTask(config, settings, image_to_lab, task, runner, result);
+        !failed.empty()) {
+        result.failure = failed;
+        return result;
+    }
+    TrialObservations seen;
+    runTask(config, task, runner, result, seen);
+    scoreTrial(runner, seen, result, latencies_ms);
     return result;
 }
 
