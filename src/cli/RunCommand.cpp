@@ -434,16 +434,7 @@ Result<pipeline::Devices> openDevicesOrSay(const pipeline::PipelineSettings& set
     return devices;
 }
 
-}  // namespace
-
-int runCommand(const CommandArgs& args, std::ostream& out, std::ostream& err) {
-    ArgParser p("run",
-                "Runs the closed loop headless: capture -> track -> control -> coils, and prints\n"
-                "statistics on exit. The simulated microscope, files, image sequences and replays\n"
-                "run frame by frame as fast as the CPU allows (the simulator deterministically\n"
-                "from --seed) unless --realtime; live cameras run on the threaded loop.\n"
-                "Coordinates: --select in pixels; --target and --path in micrometres in image\n"
-                "axes (origin top-left, x right, y down, i.e. pixels x um/px).");
+void declareRunOptions(ArgParser& p) {
     addDeviceOptions(p);
     p.option("frames", "N", "stop after N frames")
         .option("duration", "S", "stop after S seconds (simulated time when not --realtime)")
@@ -467,11 +458,10 @@ int runCommand(const CommandArgs& args, std::ostream& out, std::ostream& err) {
         .flag("verbose",
               "print each device event (open, connect, arm, disarm, fault, limit hit, e-stop, "
               "stall, end of the source) on stderr as it happens");
-    if (!p.parse(args, out))
-        return 0;
+}
 
-    pipeline::PipelineSettings settings = settingsFromOptions(p);
-    RunPlan plan;
+// --frames and --duration (300 frames when neither is given).
+void readStopOptions(const ArgParser& p, RunPlan& plan) {
     if (p.given("frames")) {
         plan.frames = p.getInt("frames");
         if (*plan.frames <= 0)
@@ -484,6 +474,10 @@ int runCommand(const CommandArgs& args, std::ostream& out, std::ostream& err) {
     }
     if (!plan.frames && !plan.duration_s)
         plan.frames = 300;
+}
+
+// --select, --target and --path.
+void readGoalOptions(const ArgParser& p, RunPlan& plan) {
     if (p.given("select")) {
         const auto [x, y] = parsePair(p.get("select"), "--select");
         plan.select_px = PixelVec{x, y};
@@ -500,21 +494,25 @@ int runCommand(const CommandArgs& args, std::ostream& out, std::ostream& err) {
             throw UsageError("--path " + path.error().message);
         plan.path = std::move(path.value());
     }
-    if (p.given("controller")) {
-        const std::string mode = p.get("controller");
-        const std::optional<control::ControllerMode> parsed = control::parseControllerMode(mode);
-        if (!parsed)
-            throw UsageError("run: --controller must be paper, paper-as-coded or adaptive, got '" +
-                             mode + "'");
-        if (*parsed == control::ControllerMode::Adaptive)
-            settings.control.mode = control::ControllerMode::Adaptive;
-        else
-            settings.control = control::ControllerSettings::forMode(*parsed);
-    }
-    plan.script = fieldModeFromOptions(p, settings);
-    plan.field = settings.field;
-    plan.arm = p.given("arm");
-    plan.realtime = p.given("realtime");
+}
+
+void readControllerOption(const ArgParser& p, pipeline::PipelineSettings& settings) {
+    if (!p.given("controller"))
+        return;
+    const std::string mode = p.get("controller");
+    const std::optional<control::ControllerMode> parsed = control::parseControllerMode(mode);
+    if (!parsed)
+        throw UsageError("run: --controller must be paper, paper-as-coded or adaptive, got '" +
+                         mode + "'");
+    if (*parsed == control::ControllerMode::Adaptive)
+        settings.control.mode = control::ControllerMode::Adaptive;
+    else
+        settings.control = control::ControllerSettings::forMode(*parsed);
+}
+
+// --write-frames, --snapshot, --record, --raw, --format and --log.
+void readOutputOptions(const ArgParser& p, const pipeline::PipelineSettings& settings,
+                       RunPlan& plan) {
     if (p.given("write-frames"))
         plan.write_frames = p.get("write-frames");
     if (p.given("snapshot"))
@@ -537,6 +535,39 @@ int runCommand(const CommandArgs& args, std::ostream& out, std::ostream& err) {
                                                         : 30.0;
         plan.recording = r;
     }
+}
+
+// What the run is to do, from the options, in the order they are checked (so that of two bad
+// options the same one is named first). Adjusts the controller and field settings.
+RunPlan readRunPlan(const ArgParser& p, pipeline::PipelineSettings& settings) {
+    RunPlan plan;
+    readStopOptions(p, plan);
+    readGoalOptions(p, plan);
+    readControllerOption(p, settings);
+    plan.script = fieldModeFromOptions(p, settings);
+    plan.field = settings.field;
+    plan.arm = p.given("arm");
+    plan.realtime = p.given("realtime");
+    readOutputOptions(p, settings, plan);
+    return plan;
+}
+
+}  // namespace
+
+int runCommand(const CommandArgs& args, std::ostream& out, std::ostream& err) {
+    ArgParser p("run",
+                "Runs the closed loop headless: capture -> track -> control -> coils, and prints\n"
+                "statistics on exit. The simulated microscope, files, image sequences and replays\n"
+                "run frame by frame as fast as the CPU allows (the simulator deterministically\n"
+                "from --seed) unless --realtime; live cameras run on the threaded loop.\n"
+                "Coordinates: --select in pixels; --target and --path in micrometres in image\n"
+                "axes (origin top-left, x right, y down, i.e. pixels x um/px).");
+    declareRunOptions(p);
+    if (!p.parse(args, out))
+        return 0;
+
+    pipeline::PipelineSettings settings = settingsFromOptions(p);
+    const RunPlan plan = readRunPlan(p, settings);
     // Recorded material (the simulator, files, image sequences, replays) is processed frame by
     // frame on one thread, so no frame is skipped; live cameras run on the threaded loop.
     const std::string& spec = settings.source.spec;
