@@ -34,8 +34,19 @@ class PathPlanner {
                             double clearance_um);
 
   private:
+    struct Grid;  // the cells over the start/goal box (PathPlanner.cpp)
+
     bool planOnGrid(LabVec_um start_um, LabVec_um goal_um, std::span<const LabVec_um> obstacles_um,
                     double clearance_um, double border_um, std::vector<LabVec_um>& out);
+    // The steps of planOnGrid, on the members below (sized once: no allocation per plan).
+    void blockObstacles(const Grid& grid, std::span<const LabVec_um> obstacles_um,
+                        double clearance_um);
+    void freeEnds(const Grid& grid, LabVec_um start_um, LabVec_um goal_um, double clearance_um);
+    bool searchCells(const Grid& grid, std::int32_t start_cell, std::int32_t goal_cell);
+    void traceCells(const Grid& grid, LabVec_um start_um, LabVec_um goal_um,
+                    std::int32_t start_cell, std::int32_t goal_cell);
+    void pullString(std::span<const LabVec_um> obstacles_um, double sight_um,
+                    std::vector<LabVec_um>& out) const;
 
     PlannerSettings s_;
     std::vector<std::uint8_t> blocked_;
