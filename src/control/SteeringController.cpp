@@ -153,17 +153,19 @@ ControlOutput SteeringController::idleOutput(ControlPhase phase) const {
     return out;
 }
 
-ControlOutput SteeringController::update(const ControlInput& in) {
+// The field the coils really applied last (after limits) corrects the adaptive controller's
+// record of what it asked for.
+void SteeringController::noteAppliedField(const ControlInput& in) {
     if (in.applied_field_mT) {
         const FieldVector_mT& b = *in.applied_field_mT;
         const Vec2 planar{b.x, b.y};
         const bool on = planar.squaredNorm() > 0.0;
         adaptive_.correctLastField(on ? planar.normalized() : Vec2{}, on);
     }
-    if (!in.robot_valid) {
-        adaptive_.noteField(in.time_s, {}, false);
-        return idleOutput(has_goal_ ? phase_ : ControlPhase::Idle);
-    }
+}
+
+// A valid position: the velocity estimate learns from it (restarting after a long gap).
+void SteeringController::observeRobot(const ControlInput& in) {
     if (had_valid_ && in.time_s - last_valid_time_s_ > s_.max_track_gap_s) {
         adaptive_.trackLost(in.time_s);
     }
@@ -171,14 +173,9 @@ ControlOutput SteeringController::update(const ControlInput& in) {
     last_valid_time_s_ = in.time_s;
     adaptive_.observe(in.time_s, in.robot_position_um,
                       phase_ != ControlPhase::Holding || s_.learn_offset_while_holding);
+}
 
-    if (!has_goal_ || phase_ == ControlPhase::Done) {
-        adaptive_.noteField(in.time_s, {}, false);
-        ControlOutput out = idleOutput(has_goal_ ? phase_ : ControlPhase::Idle);
-        out.distance_to_goal_um = has_goal_ ? (target_um_ - in.robot_position_um).norm() : 0.0;
-        return out;
-    }
-
+void SteeringController::replanIfBlocked(const ControlInput& in) {
     const LabVec_um p = in.robot_position_um;
     if (plan_pending_) {
         planFrom(p, in.obstacles_um, in.obstacle_radius_um, in.time_s);
@@ -197,12 +194,11 @@ ControlOutput SteeringController::update(const ControlInput& in) {
             planFrom(p, in.obstacles_um, in.obstacle_radius_um, in.time_s);
         }
     }
+}
 
-    const bool adaptive = s_.mode == ControllerMode::Adaptive;
-    const LabVec_um p_ctrl = adaptive ? adaptive_.predictedPosition_um() : p;
-    const double distance = (target_um_ - p).norm();
+// Moves between approaching, following and holding; returns the point to aim at.
+LabVec_um SteeringController::advancePhase(LabVec_um p_ctrl, double distance) {
     LabVec_um aim = target_um_;
-
     if (phase_ == ControlPhase::Holding && distance > s_.hold_release_um) {
         phase_ = ControlPhase::Approaching;
         following_plan_ = false;
@@ -224,14 +220,13 @@ ControlOutput SteeringController::update(const ControlInput& in) {
     } else if (phase_ == ControlPhase::Approaching && distance < s_.arrival_threshold_um) {
         phase_ = ControlPhase::Holding;
     }
-    if (phase_ == ControlPhase::Holding && goal_is_path_ && s_.end_of_path == EndOfPath::Stop) {
-        phase_ = ControlPhase::Done;
-        adaptive_.noteField(in.time_s, {}, false);
-        ControlOutput out = idleOutput(phase_);
-        out.distance_to_goal_um = distance;
-        return out;
-    }
+    return aim;
+}
 
+// The field of the chosen controller toward `aim`, and the output that reports it.
+ControlOutput SteeringController::steerToward(const ControlInput& in, LabVec_um aim,
+                                              double distance) {
+    const LabVec_um p = in.robot_position_um;
     Vec2 dir{};
     double bz_fraction = 0.0;
     switch (s_.mode) {
@@ -260,6 +255,37 @@ ControlOutput SteeringController::update(const ControlInput& in) {
         out.window_n = as_coded_.settings().velocity_frames;
     }
     return out;
+}
+
+ControlOutput SteeringController::update(const ControlInput& in) {
+    noteAppliedField(in);
+    if (!in.robot_valid) {
+        adaptive_.noteField(in.time_s, {}, false);
+        return idleOutput(has_goal_ ? phase_ : ControlPhase::Idle);
+    }
+    observeRobot(in);
+
+    if (!has_goal_ || phase_ == ControlPhase::Done) {
+        adaptive_.noteField(in.time_s, {}, false);
+        ControlOutput out = idleOutput(has_goal_ ? phase_ : ControlPhase::Idle);
+        out.distance_to_goal_um = has_goal_ ? (target_um_ - in.robot_position_um).norm() : 0.0;
+        return out;
+    }
+
+    replanIfBlocked(in);
+    const LabVec_um p = in.robot_position_um;
+    const bool adaptive = s_.mode == ControllerMode::Adaptive;
+    const LabVec_um p_ctrl = adaptive ? adaptive_.predictedPosition_um() : p;
+    const double distance = (target_um_ - p).norm();
+    const LabVec_um aim = advancePhase(p_ctrl, distance);
+    if (phase_ == ControlPhase::Holding && goal_is_path_ && s_.end_of_path == EndOfPath::Stop) {
+        phase_ = ControlPhase::Done;
+        adaptive_.noteField(in.time_s, {}, false);
+        ControlOutput out = idleOutput(phase_);
+        out.distance_to_goal_um = distance;
+        return out;
+    }
+    return steerToward(in, aim, distance);
 }
 
 }  // namespace microsteer::control

@@ -42,6 +42,12 @@ class SteeringController {
                   double time_s);
     double clearance_um(double obstacle_radius_um) const;
     ControlOutput idleOutput(ControlPhase phase) const;
+    // The steps of update().
+    void noteAppliedField(const ControlInput& in);
+    void observeRobot(const ControlInput& in);
+    void replanIfBlocked(const ControlInput& in);
+    LabVec_um advancePhase(LabVec_um p_ctrl_um, double distance_um);
+    ControlOutput steerToward(const ControlInput& in, LabVec_um aim_um, double distance_um);
 
     ControllerSettings s_;
     PaperController paper_;
