@@ -95,10 +95,26 @@ Result<std::unique_ptr<LibusbCdcTransport>> LibusbCdcTransport::open(const UsbDe
                          std::string("libusb cannot start (no USB bus on this machine?): ") +
                              libusb_strerror(r));
     }
+    // On a failure `t` goes, and its destructor releases what was claimed so far.
+    if (Result<void> r = t->openMatchingDevice(); !r)
+        return r.error();
+    if (Result<void> r = t->findCdcInterfaces(); !r)
+        return r.error();
+    if (Result<void> r = t->claimInterfaces(); !r)
+        return r.error();
+    if (Result<void> r = t->setLineCodingAndDtr(); !r)
+        return r.error();
+    t->watchForUnplug();
+    return t;
+}
+
+// The first device with the id's vendor, product (and serial, if given) that opens.
+Result<void> LibusbCdcTransport::openMatchingDevice() {
+    const UsbDeviceId& id = id_;
     libusb_device** list = nullptr;
-    const ssize_t count = libusb_get_device_list(t->context_, &list);
+    const ssize_t count = libusb_get_device_list(context_, &list);
     std::string seen;
-    for (ssize_t i = 0; i < count && t->handle_ == nullptr; ++i) {
+    for (ssize_t i = 0; i < count && handle_ == nullptr; ++i) {
         libusb_device_descriptor desc{};
         if (libusb_get_device_descriptor(list[i], &desc) != 0)
             continue;
@@ -122,22 +138,25 @@ Result<std::unique_ptr<LibusbCdcTransport>> LibusbCdcTransport::open(const UsbDe
                 continue;
             }
         }
-        t->handle_ = h;
+        handle_ = h;
     }
     if (count >= 0)
         libusb_free_device_list(list, 1);
-    if (t->handle_ == nullptr) {
+    if (handle_ == nullptr) {
         return makeError(ErrorCategory::Disconnected,
                          "no USB device " + id.describe() + seen +
                              " (microsteer-cli list-devices shows what is plugged in)");
     }
+    return {};
+}
 
-    // Find the CDC control interface and its data interface with the two bulk endpoints.
+// Finds the CDC control interface and its data interface with the two bulk endpoints.
+Result<void> LibusbCdcTransport::findCdcInterfaces() {
     libusb_config_descriptor* config = nullptr;
-    if (const int r = libusb_get_active_config_descriptor(libusb_get_device(t->handle_), &config);
+    if (const int r = libusb_get_active_config_descriptor(libusb_get_device(handle_), &config);
         r != 0) {
         return makeError(ErrorCategory::Fatal,
-                         std::string("cannot read the USB configuration of ") + id.describe() +
+                         std::string("cannot read the USB configuration of ") + id_.describe() +
                              ": " + libusb_strerror(r));
     }
     for (int i = 0; i < config->bNumInterfaces; ++i) {
@@ -146,7 +165,7 @@ Result<std::unique_ptr<LibusbCdcTransport>> LibusbCdcTransport::open(const UsbDe
             continue;
         const libusb_interface_descriptor& alt = iface.altsetting[0];
         if (alt.bInterfaceClass == kClassComm && alt.bInterfaceSubClass == kSubclassAcm) {
-            t->control_interface_ = alt.bInterfaceNumber;
+            control_interface_ = alt.bInterfaceNumber;
         }
         if (alt.bInterfaceClass == kClassData) {
             for (int e = 0; e < alt.bNumEndpoints; ++e) {
@@ -154,40 +173,49 @@ Result<std::unique_ptr<LibusbCdcTransport>> LibusbCdcTransport::open(const UsbDe
                 if ((ep.bmAttributes & 0x03) != LIBUSB_TRANSFER_TYPE_BULK)
                     continue;
                 if (ep.bEndpointAddress & LIBUSB_ENDPOINT_IN) {
-                    t->endpoint_in_ = ep.bEndpointAddress;
-                    t->in_packet_size_ = std::max<std::uint16_t>(ep.wMaxPacketSize, 8);
+                    endpoint_in_ = ep.bEndpointAddress;
+                    in_packet_size_ = std::max<std::uint16_t>(ep.wMaxPacketSize, 8);
                 } else {
-                    t->endpoint_out_ = ep.bEndpointAddress;
+                    endpoint_out_ = ep.bEndpointAddress;
                 }
             }
-            t->data_interface_ = alt.bInterfaceNumber;
+            data_interface_ = alt.bInterfaceNumber;
         }
     }
     libusb_free_config_descriptor(config);
-    if (t->control_interface_ < 0 || t->data_interface_ < 0 || t->endpoint_in_ == 0 ||
-        t->endpoint_out_ == 0) {
+    if (control_interface_ < 0 || data_interface_ < 0 || endpoint_in_ == 0 || endpoint_out_ == 0) {
         return makeError(ErrorCategory::InvalidArgument,
-                         "USB device " + id.describe() +
+                         "USB device " + id_.describe() +
                              " is not a CDC-ACM device (no ACM control + bulk data interface); "
                              "if it shows up as /dev/ttyUSB*, open it with tty: instead");
     }
-    for (auto [iface, detached] : {std::pair{t->control_interface_, &t->control_detached_},
-                                   std::pair{t->data_interface_, &t->data_detached_}}) {
-        if (libusb_kernel_driver_active(t->handle_, iface) == 1) {
-            if (const int r = libusb_detach_kernel_driver(t->handle_, iface); r != 0) {
+    return {};
+}
+
+// Both interfaces, from the kernel's cdc_acm if it holds them (given back on close).
+Result<void> LibusbCdcTransport::claimInterfaces() {
+    for (auto [iface, detached] : {std::pair{control_interface_, &control_detached_},
+                                   std::pair{data_interface_, &data_detached_}}) {
+        if (libusb_kernel_driver_active(handle_, iface) == 1) {
+            if (const int r = libusb_detach_kernel_driver(handle_, iface); r != 0) {
                 return makeError(ErrorCategory::Fatal,
                                  std::string("cannot detach the kernel driver from ") +
-                                     id.describe() + ": " + libusb_strerror(r));
+                                     id_.describe() + ": " + libusb_strerror(r));
             }
             *detached = true;
         }
-        if (const int r = libusb_claim_interface(t->handle_, iface); r != 0) {
+        if (const int r = libusb_claim_interface(handle_, iface); r != 0) {
             return makeError(ErrorCategory::Fatal, std::string("cannot claim interface ") +
                                                        std::to_string(iface) + " of " +
-                                                       id.describe() + ": " + libusb_strerror(r) +
+                                                       id_.describe() + ": " + libusb_strerror(r) +
                                                        " (another program uses it?)");
         }
     }
+    return {};
+}
+
+Result<void> LibusbCdcTransport::setLineCodingAndDtr() {
+    const std::uint32_t baud = baud_;
     // SET_LINE_CODING: dwDTERate (LE u32), 1 stop bit, no parity, 8 data bits.
     std::array<unsigned char, 7> coding{static_cast<unsigned char>(baud & 0xFF),
                                         static_cast<unsigned char>((baud >> 8) & 0xFF),
@@ -196,27 +224,31 @@ Result<std::unique_ptr<LibusbCdcTransport>> LibusbCdcTransport::open(const UsbDe
                                         0,
                                         0,
                                         8};
-    const auto wIndex = static_cast<std::uint16_t>(t->control_interface_);
-    if (const int r = libusb_control_transfer(t->handle_, kClassInterfaceOut, kSetLineCoding, 0,
+    const auto wIndex = static_cast<std::uint16_t>(control_interface_);
+    if (const int r = libusb_control_transfer(handle_, kClassInterfaceOut, kSetLineCoding, 0,
                                               wIndex, coding.data(), coding.size(), 1000);
         r < 0) {
         return makeError(ErrorCategory::Fatal, std::string("SET_LINE_CODING refused by ") +
-                                                   id.describe() + ": " + libusb_strerror(r));
+                                                   id_.describe() + ": " + libusb_strerror(r));
     }
     // DTR|RTS: many Arduino-style boards only send once DTR is asserted.
-    if (const int r = libusb_control_transfer(t->handle_, kClassInterfaceOut, kSetControlLineState,
+    if (const int r = libusb_control_transfer(handle_, kClassInterfaceOut, kSetControlLineState,
                                               0x0003, wIndex, nullptr, 0, 1000);
         r < 0) {
         return makeError(ErrorCategory::Fatal, std::string("SET_CONTROL_LINE_STATE refused by ") +
-                                                   id.describe() + ": " + libusb_strerror(r));
+                                                   id_.describe() + ": " + libusb_strerror(r));
     }
+    return {};
+}
+
+// Where libusb can tell, an unplug is noticed at once instead of at the next transfer.
+void LibusbCdcTransport::watchForUnplug() {
     if (libusb_has_capability(LIBUSB_CAP_HAS_HOTPLUG) != 0) {
         const int r = libusb_hotplug_register_callback(
-            t->context_, LIBUSB_HOTPLUG_EVENT_DEVICE_LEFT, LIBUSB_HOTPLUG_NO_FLAGS, id.vendor_id,
-            id.product_id, LIBUSB_HOTPLUG_MATCH_ANY, hotplugLeft, t.get(), &t->hotplug_handle_);
-        t->hotplug_registered_ = r == LIBUSB_SUCCESS;
+            context_, LIBUSB_HOTPLUG_EVENT_DEVICE_LEFT, LIBUSB_HOTPLUG_NO_FLAGS, id_.vendor_id,
+            id_.product_id, LIBUSB_HOTPLUG_MATCH_ANY, hotplugLeft, this, &hotplug_handle_);
+        hotplug_registered_ = r == LIBUSB_SUCCESS;
     }
-    return t;
 }
 
 std::string LibusbCdcTransport::describe() const {

@@ -45,6 +45,12 @@ class LibusbCdcTransport final : public ByteTransport {
 
   private:
     Error transferError(const char* what, int code, std::uint8_t endpoint);
+    // The steps of open(), in order; each fails with what it could not do.
+    Result<void> openMatchingDevice();
+    Result<void> findCdcInterfaces();
+    Result<void> claimInterfaces();
+    Result<void> setLineCodingAndDtr();
+    void watchForUnplug();
 
     libusb_context* context_{nullptr};
     libusb_device_handle* handle_{nullptr};
