@@ -31,10 +31,32 @@ QString hex4(std::uint16_t v) {
 }  // namespace
 
 CoilsPanel::CoilsPanel(LoopPort& loop, QWidget* parent) : QWidget(parent), loop_(loop) {
+    // Widgets are made in the order Tab visits them.
     auto* layout = new QVBoxLayout(this);
     auto* form = new QFormLayout;
     layout->addLayout(form);
+    addAmplifierRows(form);
+    addLimitRows(form);
+    addConnectRow(layout);
+    addCurrentsAndStop(layout);
+    layout->addStretch(1);
 
+    const QSettings q;
+    serial_port_ = q.value(QString(kGroup) + "serialPort").toString();
+    usb_device_ = q.value(QString(kGroup) + "usbDevice").toString();
+    setSettings(loop_.settings().coils);
+
+    connect(backend_, &QComboBox::currentIndexChanged, this, &CoilsPanel::onBackendChanged);
+    connect(backend_, &QComboBox::activated, this, [this] {
+        if (backend_->currentIndex() != static_cast<int>(CoilBackend::Simulated) && !scanned_)
+            refreshDevices();
+    });
+    connect(refresh_, &QPushButton::clicked, this, &CoilsPanel::refreshDevices);
+    connect(connect_, &QPushButton::clicked, this, &CoilsPanel::connectCoils);
+}
+
+// Which amplifier: backend, device (with Refresh) and wire protocol.
+void CoilsPanel::addAmplifierRows(QFormLayout* form) {
     backend_ = new QComboBox(this);
     backend_->setObjectName("coilBackend");
     // In CoilBackend order: the index is the backend.
@@ -69,7 +91,10 @@ CoilsPanel::CoilsPanel(LoopPort& loop, QWidget* parent) : QWidget(parent), loop_
                        QStringLiteral("serialtransfer-main2"));
     protocol_->setToolTip(tr("The amplifier firmware's wire protocol (docs/protocol.md)"));
     form->addRow(tr("Protocol"), protocol_);
+}
 
+// The current limits each coil is held to, and the slew limit.
+void CoilsPanel::addLimitRows(QFormLayout* form) {
     auto* limits = new QGridLayout;
     limits->setContentsMargins(0, 0, 0, 0);
     for (std::size_t i = 0; i < kCoilCount; ++i) {
@@ -100,7 +125,10 @@ CoilsPanel::CoilsPanel(LoopPort& loop, QWidget* parent) : QWidget(parent), loop_
     max_slew_A_per_s_->setToolTip(
         tr("Largest change of any coil's current per second (a STOP is always immediate)"));
     form->addRow(tr("Slew limit"), max_slew_A_per_s_);
+}
 
+// Connect, and what the coils are connected to and what the last scan found.
+void CoilsPanel::addConnectRow(QVBoxLayout* layout) {
     connect_ = new QPushButton(tr("Connect"), this);
     connect_->setObjectName("coilConnect");
     connect_->setFocusPolicy(Qt::NoFocus);
@@ -118,7 +146,10 @@ CoilsPanel::CoilsPanel(LoopPort& loop, QWidget* parent) : QWidget(parent), loop_
     scan_status_->setWordWrap(true);
     scan_status_->setStyleSheet("color:#9aa3ad");
     layout->addWidget(scan_status_);
+}
 
+// The coils' currents, the loop's word on them, and the big STOP.
+void CoilsPanel::addCurrentsAndStop(QVBoxLayout* layout) {
     bars_ = new CurrentBars(this);
     status_ = new QLabel(this);
     status_->setWordWrap(true);
@@ -133,20 +164,6 @@ CoilsPanel::CoilsPanel(LoopPort& loop, QWidget* parent) : QWidget(parent), loop_
     layout->addWidget(bars_);
     layout->addWidget(status_);
     layout->addWidget(big_stop);
-    layout->addStretch(1);
-
-    const QSettings q;
-    serial_port_ = q.value(QString(kGroup) + "serialPort").toString();
-    usb_device_ = q.value(QString(kGroup) + "usbDevice").toString();
-    setSettings(loop_.settings().coils);
-
-    connect(backend_, &QComboBox::currentIndexChanged, this, &CoilsPanel::onBackendChanged);
-    connect(backend_, &QComboBox::activated, this, [this] {
-        if (backend_->currentIndex() != static_cast<int>(CoilBackend::Simulated) && !scanned_)
-            refreshDevices();
-    });
-    connect(refresh_, &QPushButton::clicked, this, &CoilsPanel::refreshDevices);
-    connect(connect_, &QPushButton::clicked, this, &CoilsPanel::connectCoils);
 }
 
 CoilsPanel::~CoilsPanel() {

@@ -15,8 +15,10 @@
 
 class QComboBox;
 class QDoubleSpinBox;
+class QFormLayout;
 class QLabel;
 class QPushButton;
+class QVBoxLayout;
 
 namespace microsteer::ui {
 
@@ -50,6 +52,10 @@ class CoilsPanel : public QWidget {
     void stopRequested();
 
   private:
+    void addAmplifierRows(QFormLayout* form);
+    void addLimitRows(QFormLayout* form);
+    void addConnectRow(QVBoxLayout* layout);
+    void addCurrentsAndStop(QVBoxLayout* layout);
     void onBackendChanged();
     void fillDevices();
     void saveValues() const;
