@@ -32,10 +32,26 @@ QDoubleSpinBox* doubleBox(QWidget* parent, const char* name, double min, double 
 
 ControlPanel::ControlPanel(LoopPort& loop, QWidget* parent)
     : QWidget(parent), loop_(loop), base_(loop.settings().control) {
+    // Widgets are made in the order Tab visits them.
     auto* layout = new QVBoxLayout(this);
     auto* form = new QFormLayout;
     layout->addLayout(form);
+    addControllerRows(form);
+    addPathRows(form);
 
+    field_modes_ = new FieldModeBox(loop, this);
+    field_modes_->setObjectName("fieldModes");
+    layout->addWidget(field_modes_);
+
+    addArmRow(layout);
+    layout->addStretch(1);
+
+    setSettings(base_);
+    connectEdits();
+}
+
+// Which controller, and its velocity estimate.
+void ControlPanel::addControllerRows(QFormLayout* form) {
     mode_ = new QComboBox(this);
     mode_->setObjectName("controlMode");
     mode_->addItem(tr("Adaptive"), static_cast<int>(control::ControllerMode::Adaptive));
@@ -69,7 +85,10 @@ ControlPanel::ControlPanel(LoopPort& loop, QWidget* parent)
     adaptive_n_->setToolTip(
         tr("Adaptive mode: choose the smallest N whose heading SNR is good enough"));
     form->addRow(QString(), adaptive_n_);
+}
 
+// Targets and paths: arrival, nodes, following, field, end of path, planner.
+void ControlPanel::addPathRows(QFormLayout* form) {
     arrival_um_ = doubleBox(this, "arrivalThreshold", 0.5, 100.0, 0.5, 1, tr(" µm"),
                             tr("A target or path node counts as reached closer than this"));
     form->addRow(tr("Arrival threshold"), arrival_um_);
@@ -107,11 +126,10 @@ ControlPanel::ControlPanel(LoopPort& loop, QWidget* parent)
     planner_->setObjectName("planner");
     planner_->setToolTip(tr("Targets only: plan a path around the other particles"));
     form->addRow(QString(), planner_);
+}
 
-    field_modes_ = new FieldModeBox(loop, this);
-    field_modes_->setObjectName("fieldModes");
-    layout->addWidget(field_modes_);
-
+// Arm and Disarm, what arming still needs, and the gamepad's state.
+void ControlPanel::addArmRow(QVBoxLayout* layout) {
     auto* buttons = new QHBoxLayout;
     auto* arm = new QPushButton(tr("Arm"), this);
     arm->setObjectName("armButton");
@@ -135,12 +153,12 @@ ControlPanel::ControlPanel(LoopPort& loop, QWidget* parent)
     gamepad_->setToolTip(tr("The gamepad the window uses, and what its stick does now"));
     gamepad_->hide();
     layout->addWidget(gamepad_);
-    layout->addStretch(1);
     connect(arm, &QPushButton::clicked, this, &ControlPanel::armRequested);
     connect(disarm, &QPushButton::clicked, this, &ControlPanel::disarmRequested);
+}
 
-    setSettings(base_);
-
+// Every edit applies at once.
+void ControlPanel::connectEdits() {
     for (QComboBox* c : {mode_, following_, end_of_path_})
         connect(c, &QComboBox::currentIndexChanged, this, &ControlPanel::apply);
     for (QDoubleSpinBox* d :

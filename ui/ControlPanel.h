@@ -12,8 +12,10 @@
 class QCheckBox;
 class QComboBox;
 class QDoubleSpinBox;
+class QFormLayout;
 class QLabel;
 class QSpinBox;
+class QVBoxLayout;
 
 namespace microsteer::ui {
 
@@ -41,6 +43,10 @@ class ControlPanel : public QWidget {
     void disarmRequested();
 
   private:
+    void addControllerRows(QFormLayout* form);
+    void addPathRows(QFormLayout* form);
+    void addArmRow(QVBoxLayout* layout);
+    void connectEdits();
     void apply();
     void updateEnabled();
 
