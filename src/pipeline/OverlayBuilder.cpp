@@ -173,44 +173,40 @@ std::string robotLabel(const LoopSnapshot& snap) {
     return id ? "robot #" + std::to_string(*id) : std::string("robot");
 }
 
-void buildOverlayScene(const LoopSnapshot& snap, const OverlayStyle& style, const HudStatus& status,
-                       OverlayScene& out) {
-    out.circles.clear();
-    out.arrows.clear();
-    out.markers.clear();
-    out.texts.clear();
-    out.scale_bar = {};
-    PolylineSlots polylines(out.polylines);
-    const ImageToLab& map = snap.image_to_lab;
-    const TelemetrySample& t = snap.telemetry;
+namespace {
 
+// The steps of buildOverlayScene, in the order they draw (later ones on top).
+
+void addDetections(const LoopSnapshot& snap, const OverlayStyle& style, OverlayScene& out) {
     for (const ParticleRecord& p : snap.particles) {
         out.circles.push_back({OverlayLayer::Detections, PixelVec{p.x_px, p.y_px},
                                style.detection_radius_px, 1.0, style.detection});
     }
+}
 
-    const bool has_robot =
-        t.track_state == RobotTrackState::Tracking || t.track_state == RobotTrackState::Coasting;
-    if (has_robot) {
-        out.circles.push_back({OverlayLayer::Selection, t.robot_px, style.selection_radius_px,
-                               t.track_state == RobotTrackState::Coasting ? 1.0 : 2.5,
-                               style.selection});
-        OverlayText id;
-        id.layer = OverlayLayer::Selection;
-        id.anchor = OverlayAnchor::Image;
-        id.at_px =
-            t.robot_px + PixelVec{style.selection_radius_px + 3.0, -style.selection_radius_px};
-        id.text =
-            robotLabel(snap) + (t.track_state == RobotTrackState::Coasting ? " (coasting)" : "");
-        id.height_px = style.hud_text_px * 0.8;
-        id.color = style.selection;
-        out.texts.push_back(std::move(id));
+// The selected robot's ring, its label and its velocity arrow.
+void addRobot(const LoopSnapshot& snap, const OverlayStyle& style, OverlayScene& out) {
+    const ImageToLab& map = snap.image_to_lab;
+    const TelemetrySample& t = snap.telemetry;
+    out.circles.push_back({OverlayLayer::Selection, t.robot_px, style.selection_radius_px,
+                           t.track_state == RobotTrackState::Coasting ? 1.0 : 2.5,
+                           style.selection});
+    OverlayText id;
+    id.layer = OverlayLayer::Selection;
+    id.anchor = OverlayAnchor::Image;
+    id.at_px = t.robot_px + PixelVec{style.selection_radius_px + 3.0, -style.selection_radius_px};
+    id.text = robotLabel(snap) + (t.track_state == RobotTrackState::Coasting ? " (coasting)" : "");
+    id.height_px = style.hud_text_px * 0.8;
+    id.color = style.selection;
+    out.texts.push_back(std::move(id));
 
-        const PixelVec v_px = map.displacementToPixels(t.velocity_um_s * style.velocity_arrow_s);
-        out.arrows.push_back(
-            {OverlayLayer::Velocity, t.robot_px, t.robot_px + v_px, 2.0, style.velocity});
-    }
+    const PixelVec v_px = map.displacementToPixels(t.velocity_um_s * style.velocity_arrow_s);
+    out.arrows.push_back(
+        {OverlayLayer::Velocity, t.robot_px, t.robot_px + v_px, 2.0, style.velocity});
+}
 
+void addSearchRegion(const LoopSnapshot& snap, const OverlayStyle& style,
+                     PolylineSlots& polylines) {
     // The selected robot's search region: what the ROI size in the Tracking panel changes.
     if (snap.search_region_px) {
         const PixelVec a = snap.search_region_px->top_left_px;
@@ -222,7 +218,9 @@ void buildOverlayScene(const LoopSnapshot& snap, const OverlayStyle& style, cons
         region.thickness_px = 1.0;
         region.color = style.search_region;
     }
+}
 
+void addTrail(const LoopSnapshot& snap, const OverlayStyle& style, PolylineSlots& polylines) {
     if (snap.trail_px.size() >= 2) {
         OverlayPolyline& trail = polylines.next();
         trail.layer = OverlayLayer::Trail;
@@ -230,7 +228,12 @@ void buildOverlayScene(const LoopSnapshot& snap, const OverlayStyle& style, cons
         trail.thickness_px = style.line_px;
         trail.color = style.trail;
     }
+}
 
+void addFieldArrow(const LoopSnapshot& snap, const OverlayStyle& style, bool has_robot,
+                   OverlayScene& out) {
+    const ImageToLab& map = snap.image_to_lab;
+    const TelemetrySample& t = snap.telemetry;
     // The field's in-plane direction and magnitude (the lab frame is y up: convert).
     const LabVec_um b_in_plane{t.field_commanded_mT.x, t.field_commanded_mT.y};
     if (t.field_on && b_in_plane.norm() > 0.0) {
@@ -245,7 +248,12 @@ void buildOverlayScene(const LoopSnapshot& snap, const OverlayStyle& style, cons
         out.arrows.push_back(
             {OverlayLayer::Field, origin, origin + dir_px * len_px, 2.0, style.field});
     }
+}
 
+// The current target (small) and the goal (large).
+void addTargets(const LoopSnapshot& snap, const OverlayStyle& style, OverlayScene& out) {
+    const ImageToLab& map = snap.image_to_lab;
+    const TelemetrySample& t = snap.telemetry;
     if (t.has_target) {
         out.markers.push_back({OverlayLayer::Target, map.toPixels(t.target_um),
                                style.target_size_px * 0.6, 1.5, style.target});
@@ -254,7 +262,13 @@ void buildOverlayScene(const LoopSnapshot& snap, const OverlayStyle& style, cons
         out.markers.push_back({OverlayLayer::Target, map.toPixels(*snap.goal_um),
                                style.target_size_px, 2.0, style.target});
     }
+}
 
+// The user's path and its nodes: the current one larger, the reached ones in their colour.
+void addPath(const LoopSnapshot& snap, const OverlayStyle& style, PolylineSlots& polylines,
+             OverlayScene& out) {
+    const ImageToLab& map = snap.image_to_lab;
+    const TelemetrySample& t = snap.telemetry;
     if (snap.path_nodes_um.size() >= 2) {
         OverlayPolyline& path = polylines.next();
         path.layer = OverlayLayer::Path;
@@ -273,7 +287,10 @@ void buildOverlayScene(const LoopSnapshot& snap, const OverlayStyle& style, cons
              current ? style.node_radius_px * 1.6 : style.node_radius_px, current ? 2.0 : -1.0,
              current ? style.path_node_current : (reached ? style.path_node_reached : style.path)});
     }
+}
 
+void addPlannedPath(const LoopSnapshot& snap, const OverlayStyle& style, PolylineSlots& polylines) {
+    const ImageToLab& map = snap.image_to_lab;
     if (snap.planned_path_um.size() >= 2) {
         OverlayPolyline& planned = polylines.next();
         planned.layer = OverlayLayer::PlannedPath;
@@ -283,12 +300,18 @@ void buildOverlayScene(const LoopSnapshot& snap, const OverlayStyle& style, cons
         planned.thickness_px = style.line_px;
         planned.color = style.planned_path;
     }
+}
 
+void addObstacles(const LoopSnapshot& snap, const OverlayStyle& style, OverlayScene& out) {
+    const ImageToLab& map = snap.image_to_lab;
     for (LabVec_um o : snap.obstacles_um) {
         out.circles.push_back({OverlayLayer::Obstacles, map.toPixels(o),
                                map.toPixels(snap.obstacle_radius_um), 1.0, style.obstacle});
     }
+}
 
+void setScaleBar(const LoopSnapshot& snap, const OverlayStyle& style, OverlayScene& out) {
+    const ImageToLab& map = snap.image_to_lab;
     const double width_px = frameWidth_px(snap);
     const double bar_um = style.scale_bar_um > 0.0
                               ? style.scale_bar_um
@@ -298,7 +321,33 @@ void buildOverlayScene(const LoopSnapshot& snap, const OverlayStyle& style, cons
         out.scale_bar.label = formatNumber(bar_um, bar_um < 1.0 ? 1 : 0) + " µm";
         out.scale_bar.color = style.scale_bar;
     }
+}
 
+}  // namespace
+
+void buildOverlayScene(const LoopSnapshot& snap, const OverlayStyle& style, const HudStatus& status,
+                       OverlayScene& out) {
+    out.circles.clear();
+    out.arrows.clear();
+    out.markers.clear();
+    out.texts.clear();
+    out.scale_bar = {};
+    PolylineSlots polylines(out.polylines);
+    const TelemetrySample& t = snap.telemetry;
+    const bool has_robot =
+        t.track_state == RobotTrackState::Tracking || t.track_state == RobotTrackState::Coasting;
+
+    addDetections(snap, style, out);
+    if (has_robot)
+        addRobot(snap, style, out);
+    addSearchRegion(snap, style, polylines);
+    addTrail(snap, style, polylines);
+    addFieldArrow(snap, style, has_robot, out);
+    addTargets(snap, style, out);
+    addPath(snap, style, polylines, out);
+    addPlannedPath(snap, style, polylines);
+    addObstacles(snap, style, out);
+    setScaleBar(snap, style, out);
     appendHud(snap, style, status, out);
 }
 
