@@ -37,6 +37,13 @@ CameraMount SimulationSettings::cameraMount() const {
 }
 
 void SimulationSettings::validate() const {
+    validateCamera();
+    validateRobotAndWorld();
+    validateCoils();
+}
+
+// The picture: image size, optics, illumination, camera noise and frame timing.
+void SimulationSettings::validateCamera() const {
     require(width_px >= 16 && height_px >= 16 && width_px <= 16384 && height_px <= 16384,
             "image size must be between 16 and 16384 px per side");
     require(std::isfinite(um_per_px) && um_per_px > 0.0, "um_per_px must be positive");
@@ -75,6 +82,10 @@ void SimulationSettings::validate() const {
             "drop_frame_probability must be in [0, 1)");
     require(isProbability(late_frame_probability), "late_frame_probability must be in [0, 1]");
     require(late_by.count() >= 0, "late_by must be >= 0");
+}
+
+// The robot, the other particles, the fluid and the chamber.
+void SimulationSettings::validateRobotAndWorld() const {
     require(std::isfinite(speed_um_s) && speed_um_s >= 0.0, "speed_um_s must be >= 0");
     require(!offset_deg || std::isfinite(*offset_deg), "offset_deg must be finite");
     require(offset_drift_deg_per_min >= 0.0, "offset_drift_deg_per_min must be >= 0");
@@ -110,6 +121,10 @@ void SimulationSettings::validate() const {
     require(std::isfinite(bead_density_kg_m3) && bead_density_kg_m3 > 1000.0 &&
                 bead_density_kg_m3 < 25000.0,
             "bead_density_kg_m3 must be in (1000, 25000)");
+}
+
+// The simulation step and the coils.
+void SimulationSettings::validateCoils() const {
     require(internal_step_s >= 1e-6 && internal_step_s <= 0.01,
             "internal_step_s must be in [1e-6, 0.01] s");
     require(actuation_mT_per_A.allFinite(), "actuation matrix must be finite");

@@ -80,12 +80,12 @@ struct SimulationSettings {
     double offset_drift_deg_per_min{0.0};
     // A deterministic trend of the offset (e.g. a slowly magnetised cap), added to the walk.
     double offset_steady_drift_deg_per_min{0.0};
-    double intrinsic_turn_rate_deg_s{6.0};       // omega0: curved paths without field
+    double intrinsic_turn_rate_deg_s{6.0};  // omega0: curved paths without field
     // Default: centre of the view. In the world's (coil) axes, which are the image's unless
     // the camera is turned or mirrored.
     std::optional<LabVec_um> start_position_um;
-    double start_heading_deg{0.0};               // lab frame, counter-clockwise from +x
-    double bead_radius_um{2.35};                 // 4.7 um Janus beads
+    double start_heading_deg{0.0};  // lab frame, counter-clockwise from +x
+    double bead_radius_um{2.35};    // 4.7 um Janus beads
 
     // ---- other particles ----------------------------------------------------------------
     int distractor_count{6};                  // passive beads and other swimmers
@@ -143,6 +143,12 @@ struct SimulationSettings {
     CameraMount cameraMount() const;
     // Throws std::invalid_argument naming the first bad knob (start-up only).
     void validate() const;
+
+  private:
+    // The parts of validate(), in its order (so the same knob is named first).
+    void validateCamera() const;
+    void validateRobotAndWorld() const;
+    void validateCoils() const;
 };
 
 }  // namespace microsteer::sim
