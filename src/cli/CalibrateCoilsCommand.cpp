@@ -147,6 +147,37 @@ double positiveOption(const ArgParser& args, const std::string& name) {
     return v;
 }
 
+// --max-condition, --max-residual-mT and --min-rows.
+coils::CalibrationFitOptions readFitOptions(const ArgParser& args) {
+    coils::CalibrationFitOptions options;
+    options.max_condition = positiveOption(args, "max-condition");
+    if (args.given("max-residual-mT"))
+        options.max_residual_mT = positiveOption(args, "max-residual-mT");
+    const long long min_rows = args.getInt("min-rows");
+    if (min_rows < static_cast<long long>(kCoilCount))
+        throw UsageError("calibrate-coils: --min-rows must be at least 6 (six unknowns per axis)");
+    options.min_rows = static_cast<std::size_t>(min_rows);
+    return options;
+}
+
+// The fit's residuals, condition numbers and matrix, for the person at the probe.
+void printFitReport(std::ostream& out, const coils::FitReport& report,
+                    const std::filesystem::path& csv) {
+    out << std::setprecision(4) << "calibrate-coils: " << report.rows << " rows from "
+        << csv.string() << "\n  RMS residual  Bx " << report.residual_rms_mT[0] << " mT   By "
+        << report.residual_rms_mT[1] << " mT   Bz " << report.residual_rms_mT[2]
+        << " mT   (RMS field " << report.field_rms_mT << " mT)\n  condition number "
+        << report.condition_number << " (applied currents: " << report.design_condition_number
+        << ")\n  M (mT/A), columns +x -x +y -y +z -z:\n";
+    for (int r = 0; r < 3; ++r) {
+        out << "    "
+            << "xyz"[r] << ":";
+        for (int c = 0; c < static_cast<int>(kCoilCount); ++c)
+            out << " " << std::setw(9) << report.matrix_mT_per_A(r, c);
+        out << "\n";
+    }
+}
+
 }  // namespace
 
 int calibrateCoilsCommand(const CommandArgs& argv, std::ostream& out, std::ostream& err) {
@@ -168,14 +199,7 @@ int calibrateCoilsCommand(const CommandArgs& argv, std::ostream& out, std::ostre
     if (!args.given("out"))
         throw UsageError("calibrate-coils: --out calibration.json is required");
 
-    coils::CalibrationFitOptions options;
-    options.max_condition = positiveOption(args, "max-condition");
-    if (args.given("max-residual-mT"))
-        options.max_residual_mT = positiveOption(args, "max-residual-mT");
-    const long long min_rows = args.getInt("min-rows");
-    if (min_rows < static_cast<long long>(kCoilCount))
-        throw UsageError("calibrate-coils: --min-rows must be at least 6 (six unknowns per axis)");
-    options.min_rows = static_cast<std::size_t>(min_rows);
+    const coils::CalibrationFitOptions options = readFitOptions(args);
 
     const std::filesystem::path csv = args.get("measurements.csv");
     // A Hall-probe log can hold hours of samples: rows read, on a terminal only (stderr).
@@ -199,19 +223,7 @@ int calibrateCoilsCommand(const CommandArgs& argv, std::ostream& out, std::ostre
         return 1;
     }
 
-    out << std::setprecision(4) << "calibrate-coils: " << report.rows << " rows from "
-        << csv.string() << "\n  RMS residual  Bx " << report.residual_rms_mT[0] << " mT   By "
-        << report.residual_rms_mT[1] << " mT   Bz " << report.residual_rms_mT[2]
-        << " mT   (RMS field " << report.field_rms_mT << " mT)\n  condition number "
-        << report.condition_number << " (applied currents: " << report.design_condition_number
-        << ")\n  M (mT/A), columns +x -x +y -y +z -z:\n";
-    for (int r = 0; r < 3; ++r) {
-        out << "    "
-            << "xyz"[r] << ":";
-        for (int c = 0; c < static_cast<int>(kCoilCount); ++c)
-            out << " " << std::setw(9) << report.matrix_mT_per_A(r, c);
-        out << "\n";
-    }
+    printFitReport(out, report, csv);
 
     nlohmann::ordered_json doc = nlohmann::ordered_json::parse(model->toJson());
     doc["fit"] = {{"measurements", csv.filename().string()},
