@@ -420,6 +420,8 @@ void LoopCore::checkCoilHealth(const coils::CoilStatus& coil_status) {
     }
 }
 
+// steer() is read → update → write, as ros2_control's loop: read the robot and the coils,
+// decide the field, command it; each step its own function below.
 const TelemetrySample& LoopCore::steer(const camera::Frame& frame, SteadyTime available_at) {
     TelemetrySample& t = telemetry_;
     frame_watchdog_.frameArrived(available_at);
@@ -429,7 +431,20 @@ const TelemetrySample& LoopCore::steer(const camera::Frame& frame, SteadyTime av
     t.t_s = frame.source_time_s;
     t.frame_time = frame.capture_time;
 
-    // 1. Where is the robot?
+    const vision::TrackUpdate update = readRobot(frame);
+    readCoils();
+    const FieldDecision decision = decideField(frame, update);
+    writeField(frame, update, decision);
+
+    t.loop_latency_ms = Milliseconds(SteadyClock::now() - available_at).count();
+    latencies_.add(t.loop_latency_ms);
+    recordTruth(frame);
+    return t;
+}
+
+// 1. Where is the robot?
+vision::TrackUpdate LoopCore::readRobot(const camera::Frame& frame) {
+    TelemetrySample& t = telemetry_;
     const vision::TrackUpdate update = robot_tracker_.update(frame.image, frame.source_time_s);
     t.track_state = toTrackState(update.status);
     t.robot_id = robot_tracker_.hasSelection() ? 0 : -1;
@@ -447,53 +462,37 @@ const TelemetrySample& LoopCore::steer(const camera::Frame& frame, SteadyTime av
         setMessage(std::string("robot lost (") + vision::toString(update.reason) +
                    "): field off; click the robot to select it again");
     }
+    return update;
+}
 
-    // 2. Is the coil layer healthy?
+// 2. Is the coil layer healthy?
+void LoopCore::readCoils() {
     coils_.statusInto(coil_status_);
-    const coils::CoilStatus& coil_status = coil_status_;
-    t.currents_measured_A = coil_status.measured_A;
-    events_.coilStatus(coil_status);
-    checkCoilHealth(coil_status);
+    telemetry_.currents_measured_A = coil_status_.measured_A;
+    events_.coilStatus(coil_status_);
+    checkCoilHealth(coil_status_);
+}
 
-    // 3. Decide the field.
-    FieldOffReason reason = FieldOffReason::None;
-    control::ControlOutput out{};
+// 3. Decide the field: calibrate-frame while it runs, else the controller (a robot to steer
+// to a goal) or the field mode; then why it is off, when it is.
+LoopCore::FieldDecision LoopCore::decideField(const camera::Frame& frame,
+                                              const vision::TrackUpdate& update) {
+    FieldDecision d;
+    const bool tracked = update.status == vision::TrackStatus::Tracking;
     const bool have_robot = tracked || update.status == vision::TrackStatus::Coasting;
-    const FieldMode field_mode = field_modes_.mode();
-    // calibrate-frame, while it runs, decides the field instead of the controller or the
-    // field mode.
-    bool calibration = calibrating();
-    if (calibration) {
-        out = calibrationStep(frame.source_time_s, update);
-        calibration = calibrating();
+    d.field_mode = field_modes_.mode();
+    const FieldMode field_mode = d.field_mode;
+    d.calibration = calibrating();
+    if (d.calibration) {
+        d.out = calibrationStep(frame.source_time_s, update);
+        d.calibration = calibrating();
     }
-    if (calibration) {
+    if (d.calibration) {
         // (the calibration's telemetry is filled in by calibrationStep)
     } else if (steersARobot(field_mode) && have_robot && has_goal_) {
-        control::ControlInput in;
-        in.time_s = frame.source_time_s;
-        in.robot_position_um = t.robot_um;
-        in.robot_valid = tracked;
-        in.obstacles_um = obstacles_um_;
-        in.obstacle_radius_um = settings_.control.robot_radius_um;
-        // The field the robot really felt since the last frame (after the limits), so the
-        // offset is learnt from it rather than from what was asked.
-        in.applied_field_mT = last_field_mT_;
-        out = controller_.update(in);
-        t.phase = phaseName(out.phase);
-        t.offset_estimate_rad = out.offset_estimate_rad;
-        t.offset_confidence = out.offset_confidence;
-        t.heading_snr = out.heading_snr;
-        t.window_n = out.window_n;
-        t.velocity_um_s = out.velocity_um_s;
-        t.node_index = out.node_index;
-        t.node_count = out.node_count;
-        t.has_target = true;
-        t.target_um = out.aim_point_um;
-        t.distance_to_goal_um = out.distance_to_goal_um;
-        if (out.phase == control::ControlPhase::Done)
-            goal_done_ = true;
+        d.out = steerToGoal(frame.source_time_s, tracked);
     } else {
+        TelemetrySample& t = telemetry_;
         t.phase = phaseName(control::ControlPhase::Idle);
         t.has_target = goal_um_.has_value();
         if (goal_um_)
@@ -501,39 +500,80 @@ const TelemetrySample& LoopCore::steer(const camera::Frame& frame, SteadyTime av
         if (tracked)
             t.velocity_um_s = image_to_lab_.displacementToLab(update.velocity_px_s);
     }
-
-    FieldVector_mT desired_mT = out.field_mT;
-    if (!armed_)
-        reason = disarmed_because_;
-    else if (!steersARobot(field_mode) && !calibration)
-        reason = openLoopField(t, desired_mT);
-    else if (update.status == vision::TrackStatus::NoSelection)
-        reason = FieldOffReason::NoSelection;
-    else if (update.status == vision::TrackStatus::Lost)
-        reason = FieldOffReason::TrackLost;
-    else if (!has_goal_ && !calibration)
-        reason = FieldOffReason::NoGoal;
-    else if (goal_done_ && !calibration)
-        reason = FieldOffReason::GoalDone;
-    else if (!out.field_on)
-        reason = FieldOffReason::TrackCoasting;
-    const bool rolling_to_goal = field_mode == FieldMode::ClosedLoopRolling && !calibration;
-    if (reason == FieldOffReason::None && rolling_to_goal)
-        desired_mT = field_modes_.rollAlong(out.field_mT, frame.source_time_s);
-
-    if (calibration && reason != FieldOffReason::None && reason != FieldOffReason::TrackCoasting) {
-        endCalibration("the field went off (" + std::string(toString(reason)) + ")");
+    d.desired_mT = d.out.field_mT;
+    d.reason = whyTheFieldIsOff(update, d);
+    d.rolling_to_goal = field_mode == FieldMode::ClosedLoopRolling && !d.calibration;
+    if (d.reason == FieldOffReason::None && d.rolling_to_goal)
+        d.desired_mT = field_modes_.rollAlong(d.out.field_mT, frame.source_time_s);
+    if (d.calibration && d.reason != FieldOffReason::None &&
+        d.reason != FieldOffReason::TrackCoasting) {
+        endCalibration("the field went off (" + std::string(toString(d.reason)) + ")");
     }
+    return d;
+}
 
-    // 4. Command the coils. A rotating field the device renders itself goes as a waveform.
+control::ControlOutput LoopCore::steerToGoal(double time_s, bool tracked) {
+    TelemetrySample& t = telemetry_;
+    control::ControlInput in;
+    in.time_s = time_s;
+    in.robot_position_um = t.robot_um;
+    in.robot_valid = tracked;
+    in.obstacles_um = obstacles_um_;
+    in.obstacle_radius_um = settings_.control.robot_radius_um;
+    // The field the robot really felt since the last frame (after the limits), so the
+    // offset is learnt from it rather than from what was asked.
+    in.applied_field_mT = last_field_mT_;
+    const control::ControlOutput out = controller_.update(in);
+    t.phase = phaseName(out.phase);
+    t.offset_estimate_rad = out.offset_estimate_rad;
+    t.offset_confidence = out.offset_confidence;
+    t.heading_snr = out.heading_snr;
+    t.window_n = out.window_n;
+    t.velocity_um_s = out.velocity_um_s;
+    t.node_index = out.node_index;
+    t.node_count = out.node_count;
+    t.has_target = true;
+    t.target_um = out.aim_point_um;
+    t.distance_to_goal_um = out.distance_to_goal_um;
+    if (out.phase == control::ControlPhase::Done)
+        goal_done_ = true;
+    return out;
+}
+
+// The first reason that holds, in order of precedence; an open-loop mode's own field (and its
+// reason) comes from openLoopField, which may replace the desired field.
+FieldOffReason LoopCore::whyTheFieldIsOff(const vision::TrackUpdate& update, FieldDecision& d) {
+    if (!armed_)
+        return disarmed_because_;
+    if (!steersARobot(d.field_mode) && !d.calibration)
+        return openLoopField(telemetry_, d.desired_mT);
+    if (update.status == vision::TrackStatus::NoSelection)
+        return FieldOffReason::NoSelection;
+    if (update.status == vision::TrackStatus::Lost)
+        return FieldOffReason::TrackLost;
+    if (!has_goal_ && !d.calibration)
+        return FieldOffReason::NoGoal;
+    if (goal_done_ && !d.calibration)
+        return FieldOffReason::GoalDone;
+    if (!d.out.field_on)
+        return FieldOffReason::TrackCoasting;
+    return FieldOffReason::None;
+}
+
+// 4. Command the coils. A rotating field the device renders itself goes as a waveform.
+void LoopCore::writeField(const camera::Frame& frame, const vision::TrackUpdate& update,
+                          const FieldDecision& d) {
+    TelemetrySample& t = telemetry_;
+    FieldOffReason reason = d.reason;
     if (reason == FieldOffReason::None) {
-        const bool rotating = !calibration && (rolling_to_goal || !steersARobot(field_mode));
-        reason = commandField(desired_mT, frame.source_time_s, rotating, rolling_to_goal);
+        const bool rotating = !d.calibration && (d.rolling_to_goal || !steersARobot(d.field_mode));
+        reason = commandField(d.desired_mT, frame.source_time_s, rotating, d.rolling_to_goal);
     } else {
         commandZero();
         if (reason != FieldOffReason::ScriptEnded)
             field_modes_.stopped();  // (an ended script stays ended until the next Arm)
     }
+    const bool tracked = update.status == vision::TrackStatus::Tracking;
     reason = watchHandedness(frame.source_time_s, tracked, reason);
     last_command_source_time_s_ = frame.source_time_s;
     t.armed = armed_;
@@ -543,10 +583,11 @@ const TelemetrySample& LoopCore::steer(const camera::Frame& frame, SteadyTime av
     t.rolling_alpha_rad = waveform ? waveform->alpha_rad : 0.0;
     t.rolling_frequency_Hz = waveform ? waveform->frequency_Hz : 0.0;
     t.field_rendering = !waveform ? "" : device_waveform_ ? "device" : "host";
-    t.loop_latency_ms = Milliseconds(SteadyClock::now() - available_at).count();
-    latencies_.add(t.loop_latency_ms);
+}
 
-    // Ground truth rides along for telemetry only; the controller never saw it.
+// Ground truth rides along for telemetry only; the controller never saw it.
+void LoopCore::recordTruth(const camera::Frame& frame) {
+    TelemetrySample& t = telemetry_;
     t.has_truth = false;
     if (frame.ground_truth && !frame.ground_truth->particles.empty()) {
         const ParticleTruth& robot = frame.ground_truth->particles.front();
@@ -555,7 +596,6 @@ const TelemetrySample& LoopCore::steer(const camera::Frame& frame, SteadyTime av
         t.truth_heading_rad = robot.heading_rad;
         t.truth_offset_rad = robot.moment_offset_rad;
     }
-    return t;
 }
 
 // The slew limit counts the source's time between commands, not the wall clock: in lockstep a

@@ -84,6 +84,24 @@ class LoopCore {
     }
 
   private:
+    // steer()'s steps (read → update → write).
+    struct FieldDecision {
+        control::ControlOutput out{};
+        FieldVector_mT desired_mT{};
+        FieldOffReason reason{FieldOffReason::None};
+        FieldMode field_mode{FieldMode::ClosedLoop};  // as it was when the frame came
+        bool calibration{false};      // calibrate-frame decides the field this frame
+        bool rolling_to_goal{false};  // closed-loop rolling: the field rolls along out.field_mT
+    };
+    vision::TrackUpdate readRobot(const camera::Frame& frame);
+    void readCoils();
+    FieldDecision decideField(const camera::Frame& frame, const vision::TrackUpdate& update);
+    control::ControlOutput steerToGoal(double time_s, bool tracked);
+    FieldOffReason whyTheFieldIsOff(const vision::TrackUpdate& update, FieldDecision& d);
+    void writeField(const camera::Frame& frame, const vision::TrackUpdate& update,
+                    const FieldDecision& d);
+    void recordTruth(const camera::Frame& frame);
+
     // A click: selected from the last detection pass's tracks, or after this frame's
     // observe() when there was no pass yet (no full-frame detection on the critical path).
     void selectNearest(const camera::Frame& frame, PixelVec point_px, double radius_px);
