@@ -68,6 +68,21 @@ FieldModeBox::FieldModeBox(LoopPort& loop, QWidget* parent)
     layout->setContentsMargins(0, 0, 0, 0);
     auto* top = new QFormLayout;
     layout->addLayout(top);
+    buildModeRow(top);
+
+    pages_ = new QStackedWidget(this);
+    layout->addWidget(pages_);
+    // The pages are added in Page order, so the enum indexes the stack.
+    buildClosedLoopPage();
+    buildManualPage();
+    buildRollingPage();
+    buildScriptPage();
+
+    setSettings(base_);
+    connectEdits();
+}
+
+void FieldModeBox::buildModeRow(QFormLayout* top) {
     mode_ = new QComboBox(this);
     mode_->setObjectName("fieldMode");
     mode_->addItem(tr("Closed loop (orient)"), static_cast<int>(FieldMode::ClosedLoop));
@@ -79,18 +94,20 @@ FieldModeBox::FieldModeBox(LoopPort& loop, QWidget* parent)
         tr("What the coils do once armed. Every mode keeps the coil limits, "
            "and Space (STOP) zeroes the field in every mode."));
     top->addRow(tr("Field mode"), mode_);
+}
 
-    pages_ = new QStackedWidget(this);
-    layout->addWidget(pages_);
+void FieldModeBox::buildClosedLoopPage() {
     QFormLayout* form = nullptr;
-
     formPage(pages_, form);
     auto* closed = new QLabel(tr("The controller steers the selected robot to the target or "
                                  "along the path."),
                               pages_->widget(kClosedLoopPage));
     closed->setWordWrap(true);
     form->addRow(closed);
+}
 
+void FieldModeBox::buildManualPage() {
+    QFormLayout* form = nullptr;
     formPage(pages_, form);
     compass_ = new CompassWidget(pages_->widget(kManualPage));
     compass_->setObjectName("fieldCompass");
@@ -101,7 +118,10 @@ FieldModeBox::FieldModeBox(LoopPort& loop, QWidget* parent)
     manual_z_mT_ = numberBox(this, "manualFieldZ", -50.0, 50.0, 0.1, 2, tr(" mT"),
                              tr("Vertical field (towards the objective)"));
     form->addRow(tr("Bz"), manual_z_mT_);
+}
 
+void FieldModeBox::buildRollingPage() {
+    QFormLayout* form = nullptr;
     formPage(pages_, form);
     amplitude_mT_ = numberBox(this, "rollingAmplitude", 0.0, 50.0, 0.1, 2, tr(" mT"),
                               tr("Amplitude of the rotating field"));
@@ -122,7 +142,10 @@ FieldModeBox::FieldModeBox(LoopPort& loop, QWidget* parent)
     rolling_note_ = new QLabel(pages_->widget(kRollingPage));
     rolling_note_->setWordWrap(true);
     form->addRow(rolling_note_);
+}
 
+void FieldModeBox::buildScriptPage() {
+    QFormLayout* form = nullptr;
     formPage(pages_, form);
     auto* open = new QPushButton(tr("Open script…"), pages_->widget(kScriptPage));
     open->setObjectName("openScript");
@@ -135,8 +158,9 @@ FieldModeBox::FieldModeBox(LoopPort& loop, QWidget* parent)
     script_label_->setWordWrap(true);
     form->addRow(script_label_);
     connect(open, &QPushButton::clicked, this, &FieldModeBox::chooseScript);
+}
 
-    setSettings(base_);
+void FieldModeBox::connectEdits() {
     connect(mode_, &QComboBox::currentIndexChanged, this, &FieldModeBox::apply);
     connect(compass_, &CompassWidget::directionChanged, this, &FieldModeBox::apply);
     for (QDoubleSpinBox* d :

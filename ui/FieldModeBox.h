@@ -14,6 +14,7 @@
 
 class QComboBox;
 class QDoubleSpinBox;
+class QFormLayout;
 class QLabel;
 class QStackedWidget;
 
@@ -40,6 +41,12 @@ class FieldModeBox : public QWidget {
     bool pointManualField(double direction_deg);
 
   private:
+    void buildModeRow(QFormLayout* top);
+    void buildClosedLoopPage();
+    void buildManualPage();
+    void buildRollingPage();
+    void buildScriptPage();
+    void connectEdits();
     void apply();
     void chooseScript();
     void updatePages();
