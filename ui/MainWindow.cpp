@@ -197,6 +197,11 @@ void MainWindow::connectViewGestures() {
 }
 
 void MainWindow::buildActions() {
+    buildLoopMenu();
+    buildSessionMenu();
+}
+
+void MainWindow::buildLoopMenu() {
     QMenu* loop_menu = loop_menu_ = menuBar()->addMenu(tr("&Loop"));
     stop_action_ = new QAction(tr("Emergency &STOP"), this);
     stop_action_->setShortcut(QKeySequence(Qt::Key_Space));
@@ -253,7 +258,9 @@ void MainWindow::buildActions() {
             [this](const QString& text, int ms) { statusBar()->showMessage(text, ms); });
     loop_menu->addSeparator();
     loop_menu->addAction(quit);
+}
 
+void MainWindow::buildSessionMenu() {
     QMenu* session_menu = menuBar()->addMenu(tr("&Session"));
     auto* export_action = session_menu->addAction(tr("&Export settings…"));
     export_action->setToolTip(tr("Save the session's settings as JSON (the CLI's --config)"));

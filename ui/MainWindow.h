@@ -94,6 +94,8 @@ class MainWindow : public QMainWindow {
 
   private:
     void buildActions();
+    void buildLoopMenu();
+    void buildSessionMenu();
     void buildViewMenu();
     void buildToolBar();
     void buildDocks();
