@@ -75,6 +75,28 @@ SourcePanel::SourcePanel(LoopPort& loop, QWidget* parent) : QWidget(parent), loo
     auto* layout = new QVBoxLayout(this);
     auto* top = new QFormLayout;
     layout->addLayout(top);
+    buildKindRow(top);
+
+    pages_ = new QStackedWidget(this);
+    buildSimulatedPage(pages_);
+    buildCameraPage(pages_);
+    buildGenicamPage(pages_);
+    buildVideoPage(pages_);
+    buildImagesPage(pages_);
+    buildOtherPage(pages_);
+    layout->addWidget(pages_);
+
+    buildCommonRows(layout);
+    buildStartStopRow(layout);
+    buildStatusLabels(layout);
+    layout->addStretch(1);
+
+    restoreValues();
+    setSettings(loop_.settings());
+    connectControls();
+}
+
+void SourcePanel::buildKindRow(QFormLayout* top) {
     kind_ = new QComboBox(this);
     kind_->setObjectName("sourceKind");
     // In SourceKind order: the index is the kind.
@@ -86,16 +108,9 @@ SourcePanel::SourcePanel(LoopPort& loop, QWidget* parent) : QWidget(parent), loo
     kind_->addItem(tr("Other spec"));
     kind_->setToolTip(tr("Where the frames come from; press Start to switch to it"));
     top->addRow(tr("Source"), kind_);
+}
 
-    pages_ = new QStackedWidget(this);
-    buildSimulatedPage(pages_);
-    buildCameraPage(pages_);
-    buildGenicamPage(pages_);
-    buildVideoPage(pages_);
-    buildImagesPage(pages_);
-    buildOtherPage(pages_);
-    layout->addWidget(pages_);
-
+void SourcePanel::buildCommonRows(QVBoxLayout* layout) {
     auto* common = new QFormLayout;
     layout->addLayout(common);
     fps_ = doubleBox(this, "sourceFps", 0.0, 1000.0, 1.0, 1, tr(" fps"),
@@ -109,7 +124,9 @@ SourcePanel::SourcePanel(LoopPort& loop, QWidget* parent) : QWidget(parent), loo
                            tr("Size of one image pixel in the sample: camera pixel pitch / "
                               "magnification (3.45 µm behind 10x = 0.345)"));
     common->addRow(tr("Scale"), um_per_px_);
+}
 
+void SourcePanel::buildStartStopRow(QVBoxLayout* layout) {
     auto* buttons = new QHBoxLayout;
     start_ = new QPushButton(tr("Start"), this);
     start_->setObjectName("sourceStart");
@@ -122,6 +139,9 @@ SourcePanel::SourcePanel(LoopPort& loop, QWidget* parent) : QWidget(parent), loo
         buttons->addWidget(b);
     }
     layout->addLayout(buttons);
+}
+
+void SourcePanel::buildStatusLabels(QVBoxLayout* layout) {
     status_ = new QLabel(this);
     status_->setObjectName("sourceStatus");
     status_->setWordWrap(true);
@@ -136,11 +156,9 @@ SourcePanel::SourcePanel(LoopPort& loop, QWidget* parent) : QWidget(parent), loo
         tr("What the running source reports (for a camera: the values "
            "it actually took)"));
     layout->addWidget(description_);
-    layout->addStretch(1);
+}
 
-    restoreValues();
-    setSettings(loop_.settings());
-
+void SourcePanel::connectControls() {
     connect(kind_, &QComboBox::currentIndexChanged, this, &SourcePanel::onKindChanged);
     // Only a user's pick scans the buses: GigE discovery takes about a second.
     connect(kind_, &QComboBox::activated, this, [this] {

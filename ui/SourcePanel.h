@@ -19,11 +19,13 @@
 class QCheckBox;
 class QComboBox;
 class QDoubleSpinBox;
+class QFormLayout;
 class QLabel;
 class QLineEdit;
 class QPushButton;
 class QSpinBox;
 class QStackedWidget;
+class QVBoxLayout;
 
 namespace microsteer::ui {
 
@@ -59,6 +61,11 @@ class SourcePanel : public QWidget {
     void devicesRefreshed();
 
   private:
+    void buildKindRow(QFormLayout* top);
+    void buildCommonRows(QVBoxLayout* layout);
+    void buildStartStopRow(QVBoxLayout* layout);
+    void buildStatusLabels(QVBoxLayout* layout);
+    void connectControls();
     void buildSimulatedPage(QStackedWidget* pages);
     void buildCameraPage(QStackedWidget* pages);
     void buildGenicamPage(QStackedWidget* pages);
