@@ -8,6 +8,9 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include "AppOptions.h"
 #include "AppSession.h"
@@ -18,10 +21,11 @@
 
 using namespace microsteer;
 
-int main(int argc, char** argv) {
-    // Before any thread exists, so that only the watcher below ever receives them.
-    ui::blockTerminationSignals();
-    ui::AppOptions options;
+namespace {
+
+// The exit status when the app must not start (a usage error, or --help answered); nothing
+// when it goes on with the options filled in.
+std::optional<int> parseCommandLine(int argc, char** argv, ui::AppOptions& options) {
     try {
         options = ui::parseAppOptions(std::vector<std::string>(argv + 1, argv + argc));
     } catch (const ui::AppUsageError& e) {
@@ -32,34 +36,40 @@ int main(int argc, char** argv) {
         std::cout << ui::appUsage();
         return 0;
     }
+    return std::nullopt;
+}
 
-    // Before the QApplication, so QSettings finds the remembered session and a bad --config is
-    // reported even where no display could be opened.
-    QApplication::setOrganizationName("microsteer");
-    QApplication::setApplicationName("microsteer");
+// Where the app starts without --config: where the last session left off.
+pipeline::PipelineSettings recalledSettings() {
+    pipeline::PipelineSettings settings;
+    ui::RecalledSession last = ui::recallSession();
+    if (last.settings) {
+        settings = *last.settings;
+    } else {
+        if (!last.problem.empty())
+            std::cerr << "microsteer: " << last.problem << "\n";
+        // A new session's simulated sample is a chamber: the robot stays in view (the
+        // Source panel turns the walls off).
+        settings.simulation.chamber_walls = true;
+    }
+    return settings;
+}
 
+// The session's settings from the options; nothing (and the reason on stderr) when --config
+// cannot be read.
+std::optional<pipeline::PipelineSettings> buildSettings(const ui::AppOptions& options) {
     // An explicit --config wins; otherwise the app starts where the last session left off.
     pipeline::PipelineSettings settings;
-    if (!options.config) {
-        ui::RecalledSession last = ui::recallSession();
-        if (last.settings) {
-            settings = *last.settings;
-        } else {
-            if (!last.problem.empty())
-                std::cerr << "microsteer: " << last.problem << "\n";
-            // A new session's simulated sample is a chamber: the robot stays in view (the
-            // Source panel turns the walls off).
-            settings.simulation.chamber_walls = true;
-        }
-    }
     if (options.config) {
         Result<pipeline::PipelineSettings> loaded = pipeline::settingsFromJsonFile(*options.config);
         if (!loaded) {
             std::cerr << "microsteer: --config " << *options.config << ": "
                       << loaded.error().message << "\n";
-            return 2;
+            return std::nullopt;
         }
         settings = loaded.value();
+    } else {
+        settings = recalledSettings();
     }
     if (options.source)
         settings.source.spec = *options.source;
@@ -69,13 +79,11 @@ int main(int argc, char** argv) {
     // plays at the rate it was filmed.
     settings.simulation.realtime = true;
     settings.source.play_at_frame_rate = true;
+    return settings;
+}
 
-    QApplication app(argc, argv);
-    ui::applyInstrumentTheme(app);
-    // Quitting the event loop runs the normal shutdown below (coils to zero, threads joined).
-    ui::TerminationSignalWatcher termination_watcher(
-        [&app](int) { QMetaObject::invokeMethod(&app, "quit", Qt::QueuedConnection); });
-
+ui::AppSession openSession(const pipeline::PipelineSettings& settings,
+                           const ui::AppOptions& options) {
     ui::AppSession session = ui::openAppSession(settings);
     // Also on the terminal, for whoever started the app from a shell.
     QObject::connect(session.window.get(), &ui::MainWindow::devicesFailed,
@@ -85,28 +93,59 @@ int main(int argc, char** argv) {
     // A gamepad is optional: none attached, or SDL not starting, is a line in the Control panel.
     if (options.gamepad)
         session.window->startGamepad();
+    return session;
+}
+
+// Shows the window and runs the event loop until it quits; with --quit-after, closes the
+// window then (after saving the --screenshot). Returns the exit status.
+int runWindow(QApplication& app, ui::MainWindow& window, const ui::AppOptions& options) {
     int status = 0;
-    {
-        ui::MainWindow& window = *session.window;
-        window.show();
-        if (options.quit_after_s) {
-            const int after_ms = static_cast<int>(std::lround(*options.quit_after_s * 1000.0));
-            QTimer::singleShot(after_ms, &window, [&] {
-                if (options.screenshot) {
-                    window.refresh();
-                    if (!window.grab().save(QString::fromStdString(*options.screenshot))) {
-                        std::cerr << "microsteer: cannot write the screenshot "
-                                  << *options.screenshot << "\n";
-                        status = 1;
-                    }
+    window.show();
+    if (options.quit_after_s) {
+        const int after_ms = static_cast<int>(std::lround(*options.quit_after_s * 1000.0));
+        QTimer::singleShot(after_ms, &window, [&] {
+            if (options.screenshot) {
+                window.refresh();
+                if (!window.grab().save(QString::fromStdString(*options.screenshot))) {
+                    std::cerr << "microsteer: cannot write the screenshot " << *options.screenshot
+                              << "\n";
+                    status = 1;
                 }
-                window.close();
-            });
-        }
-        const int qt_status = app.exec();
-        if (status == 0)
-            status = qt_status;
+            }
+            window.close();
+        });
     }
+    const int qt_status = app.exec();
+    if (status == 0)
+        status = qt_status;
+    return status;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    // Before any thread exists, so that only the watcher below ever receives them.
+    ui::blockTerminationSignals();
+    ui::AppOptions options;
+    if (const std::optional<int> exit_status = parseCommandLine(argc, argv, options))
+        return *exit_status;
+
+    // Before the QApplication, so QSettings finds the remembered session and a bad --config is
+    // reported even where no display could be opened.
+    QApplication::setOrganizationName("microsteer");
+    QApplication::setApplicationName("microsteer");
+    const std::optional<pipeline::PipelineSettings> settings = buildSettings(options);
+    if (!settings)
+        return 2;
+
+    QApplication app(argc, argv);
+    ui::applyInstrumentTheme(app);
+    // Quitting the event loop runs the normal shutdown below (coils to zero, threads joined).
+    ui::TerminationSignalWatcher termination_watcher(
+        [&app](int) { QMetaObject::invokeMethod(&app, "quit", Qt::QueuedConnection); });
+
+    ui::AppSession session = openSession(*settings, options);
+    const int status = runWindow(app, *session.window, options);
     session.window.reset();
     session.port->stop();
     return status;
