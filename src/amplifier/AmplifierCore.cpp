@@ -1,6 +1,7 @@
 #include "microsteer/amplifier/AmplifierCore.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -246,6 +247,32 @@ void AmplifierCore::handleSerialTransfer(const st::Packet& p, Micros now) {
         connected_ = true;
     }
     lab_firmware_->receive(p.payload);  // any id, any length: the firmware checks neither
+    if (config_.log_slot_changes)
+        monitorSlots(p, now);
+}
+
+void AmplifierCore::monitorSlots(const st::Packet& p, Micros now) {
+    if (p.payload == last_slots_)
+        return;
+    last_slots_ = p.payload;
+    std::string text = "slots:";
+    for (std::size_t i = 0; i < lab_firmware_->actionCount(); ++i) {
+        std::array<char, 24> v{};
+        std::snprintf(v.data(), v.size(), " %.9g", static_cast<double>(lab_firmware_->action(i)));
+        text += v.data();
+    }
+    log(now, AmplifierEventKind::Monitor, std::move(text));
+}
+
+void AmplifierCore::monitorCoilOutputs(Micros now) {
+    if (last_coil_log_ && now - *last_coil_log_ < *config_.coil_log_period)
+        return;
+    last_coil_log_ = now;
+    const CoilCurrents_A out = output_A();
+    std::array<char, 160> text{};
+    std::snprintf(text.data(), text.size(), "coil outputs A: %.6f %.6f %.6f %.6f %.6f %.6f", out[0],
+                  out[1], out[2], out[3], out[4], out[5]);
+    log(now, AmplifierEventKind::Monitor, text.data());
 }
 
 // One pass of the firmware's loop(): its duties become the coils' setpoints, and main_new
@@ -298,7 +325,9 @@ void AmplifierCore::tick(Micros now) {
     // The watchdog and the slew toward the setpoints: the firmware's own code. The peer arms
     // only on a v1 ARM, so under SerialTransfer its watchdog never fires (that firmware has none).
     peer_.tick(now.count());
-    noteWaveformStopped();  // the watchdog, a latched fault
+    if (lab_firmware_ && config_.coil_log_period)
+        monitorCoilOutputs(now);  // after the slew: what the coils carry at `now`
+    noteWaveformStopped();        // the watchdog, a latched fault
 
     double sum_sq = 0.0;
     for (std::size_t i = 0; i < kCoilCount; ++i)

@@ -22,6 +22,8 @@ const char* toString(AmplifierEventKind kind) {
             return "waveform";
         case AmplifierEventKind::Refused:
             return "refused";
+        case AmplifierEventKind::Monitor:
+            return "monitor";
     }
     return "?";
 }

@@ -157,6 +157,10 @@ AmplifierDriver::AmplifierDriver(TransportFactory factory, WireProtocol protocol
     , description_(std::move(description))
     , protocol_(protocol)
     , layout_(std::move(layout))
+    , layout_has_rolling_slots_(
+          protocol == WireProtocol::SerialTransfer
+              ? layoutHasRollingSlots(layout_, SerialTransferFirmware::MainNewArduino)
+              : layoutHasRollingSlots(layout_, SerialTransferFirmware::Main2))
     , factory_(std::move(factory))
     , limits_A_(onTheWiresGrid(options, protocol))
     , wakeup_(std::make_unique<IoWakeup>()) {
@@ -303,9 +307,12 @@ Result<void> AmplifierDriver::apply(const CoilCurrents_A& currents_A) {
 
 std::optional<Error> AmplifierDriver::waveformRefusal() const {
     if (isSerialTransfer(protocol_)) {
+        if (layout_has_rolling_slots_)
+            return std::nullopt;
         return makeError(ErrorCategory::InvalidArgument,
-                         "the lab's SerialTransfer firmware gets no SET_WAVEFORM: the rotating "
-                         "field is sampled on the host, one command a frame");
+                         "the SerialTransfer layout (" + layout_.describe() +
+                             ") lacks the firmware's rolling-field slots: the rotating field is "
+                             "sampled on the host, one command a frame");
     }
     if (waveform_support_ == WaveformSupport::Yes)
         return std::nullopt;
@@ -313,6 +320,22 @@ std::optional<Error> AmplifierDriver::waveformRefusal() const {
                                                          ? "the amplifier has not said (HELLO) "
                                                            "whether it renders waveforms"
                                                          : waveform_refusal_);
+}
+
+serialtransfer::RollingFieldFit AmplifierDriver::rollingFit(const CoilWaveform_A& waveform) const {
+    return serialtransfer::fitRollingField(
+        waveform, options_.full_scale_A, limits_A_,
+        rollingFirmwareOf(protocol_ == WireProtocol::SerialTransfer
+                              ? SerialTransferFirmware::MainNewArduino
+                              : SerialTransferFirmware::Main2));
+}
+
+bool AmplifierDriver::canRender(const CoilWaveform_A& waveform) const {
+    const std::lock_guard lock(mutex_);  // no Error built here: the loop asks every frame
+    if (!isSerialTransfer(protocol_))
+        return waveform_support_ == WaveformSupport::Yes;
+    return layout_has_rolling_slots_ &&
+           rollingFit(waveform).refusal == serialtransfer::RollingFieldRefusal::None;
 }
 
 bool AmplifierDriver::rendersWaveforms() const {
@@ -351,6 +374,16 @@ Result<void> AmplifierDriver::applyWaveform(const CoilWaveform_A& waveform) {
                                  formatAmps(peak_A) + " is beyond its limit of " +
                                  formatAmps(limits_A_[i]) +
                                  " (the waveform must be limited before the driver)");
+        }
+    }
+    if (isSerialTransfer(protocol_)) {
+        const serialtransfer::RollingFieldFit fit = rollingFit(waveform);
+        if (fit.refusal != serialtransfer::RollingFieldRefusal::None) {
+            return makeError(ErrorCategory::InvalidArgument,
+                             serialtransfer::describeRefusal(
+                                 fit, protocol_ == WireProtocol::SerialTransfer
+                                          ? serialtransfer::RollingFirmware::MainNewArduino
+                                          : serialtransfer::RollingFirmware::Main2));
         }
     }
     pending_waveform_ = waveform;
@@ -522,10 +555,18 @@ void AmplifierDriver::run() {
     // What a STATUS should measure: the static command, or what the amplifier renders of its
     // waveform between that STATUS's request and its reply (with the phase it cannot know).
     using Expectation = RenderedWaveform::Expectation;
-    auto expectation = [&](std::uint16_t status_sequence, SteadyTime now) {
+    auto expectation = [&](std::uint16_t status_sequence, const CoilCurrents_A& measured_A,
+                           SteadyTime now) {
         Expectation x{io.commanded, {}};
         if (!io.rendered.playing())
             return x;
+        if (isSerialTransfer(protocol_)) {
+            // The board's phase is its own micros(): take the one this status shows.
+            x = RenderedWaveform::atMeasuredPhase(*io.rendered.waveform(), measured_A);
+            const std::lock_guard lock(mutex_);
+            status_.commanded_A = x.current_A;
+            return x;
+        }
         const std::optional<Expectation> r = status_sequence == io.status_sequence
                                                  ? io.rendered.expected(io.last_status_request, now)
                                                  : std::nullopt;
@@ -860,7 +901,7 @@ void AmplifierDriver::run() {
                                      "commanded to zero; arm again to continue");
                     } else if (io.armed && now - io.settle_since >= options_.mismatch_settle &&
                                (!io.rendered.playing() || e.sequence == io.status_sequence)) {
-                        const Expectation x = expectation(e.sequence, now);
+                        const Expectation x = expectation(e.sequence, e.measured_A, now);
                         std::optional<std::size_t> bad;
                         for (std::size_t i = 0; i < kCoilCount && !bad; ++i) {
                             const double tol = options_.mismatch_abs_A +

@@ -11,6 +11,7 @@ add_library(microsteer_coils_wire STATIC
   Crc.cpp
   ProtocolV1.cpp
   SerialTransferProtocol.cpp
+  SerialTransferRollingField.cpp
 )
 target_link_libraries(microsteer_coils_wire PUBLIC microsteer_core)
 microsteer_public_headers(microsteer_coils_wire coils_wire)

@@ -53,6 +53,25 @@ void RenderedWaveform::stop() {
     uncertainty_rad_ = 0.0;
 }
 
+RenderedWaveform::Expectation RenderedWaveform::atMeasuredPhase(const CoilWaveform_A& w,
+                                                                const CoilCurrents_A& measured_A) {
+    // Normal equations of min over (c, s) of sum_k (m_k - bias_k - cos_k c - sin_k s)^2.
+    double cc = 0.0, cs = 0.0, ss = 0.0, cr = 0.0, sr = 0.0;
+    for (std::size_t k = 0; k < kCoilCount; ++k) {
+        const double r = measured_A[k] - w.bias_A[k];
+        cc += w.cos_A[k] * w.cos_A[k];
+        cs += w.cos_A[k] * w.sin_A[k];
+        ss += w.sin_A[k] * w.sin_A[k];
+        cr += w.cos_A[k] * r;
+        sr += w.sin_A[k] * r;
+    }
+    const double det = cc * ss - cs * cs;
+    double phase_rad = 0.0;
+    if (det > 1e-12 * (cc + ss) * (cc + ss))
+        phase_rad = std::atan2((cc * sr - cs * cr) / det, (ss * cr - cs * sr) / det);
+    return Expectation{w.at(phase_rad), {}};
+}
+
 std::optional<RenderedWaveform::Expectation> RenderedWaveform::expected(SteadyTime from,
                                                                         SteadyTime to) const {
     if (!waveform_ || !acknowledged_)

@@ -30,6 +30,13 @@ class RenderedWaveform {
     bool playing() const { return waveform_.has_value(); }
     const std::optional<CoilWaveform_A>& waveform() const { return waveform_; }
 
+    // The lab firmware (SerialTransfer) renders from its own clock, micros() since its reset,
+    // which the host never sees: the phase is the one that explains `measured_A` best (least
+    // squares over the six coils, then onto the unit circle), and the expectation is the
+    // waveform there. A coil that disagrees (open, shorted) cannot be explained by any phase
+    // and shows in its residual; the other coils fix the phase.
+    static Expectation atMeasuredPhase(const CoilWaveform_A& waveform,
+                                       const CoilCurrents_A& measured_A);
     // For a measurement taken somewhere in [from, to]; nothing while an ACK is awaited.
     std::optional<Expectation> expected(SteadyTime from, SteadyTime to) const;
 

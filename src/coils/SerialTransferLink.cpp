@@ -1,5 +1,8 @@
 #include "SerialTransferLink.h"
 
+#include <algorithm>
+#include <limits>
+
 namespace microsteer::coils {
 
 namespace {
@@ -17,21 +20,58 @@ std::string SerialTransferLink::name() const {
                : "SerialTransfer, main2 (" + layout_.describe() + ")";
 }
 
+serialtransfer::RollingFirmware rollingFirmwareOf(SerialTransferFirmware firmware) {
+    return firmware == SerialTransferFirmware::MainNewArduino
+               ? serialtransfer::RollingFirmware::MainNewArduino
+               : serialtransfer::RollingFirmware::Main2;
+}
+
+bool layoutHasRollingSlots(const serialtransfer::Layout& layout, SerialTransferFirmware firmware) {
+    using serialtransfer::Field;
+    const auto has = [&](Field f) {
+        return std::find(layout.fields.begin(), layout.fields.end(), f) != layout.fields.end();
+    };
+    const bool amplitude = firmware == SerialTransferFirmware::Main2 || has(Field::Amplitude);
+    return amplitude && has(Field::Alpha) && has(Field::Gamma) && has(Field::Frequency) &&
+           has(Field::Psi) && has(Field::Bx) && has(Field::By) && has(Field::Bz);
+}
+
+void SerialTransferLink::stageWaveform(const CoilWaveform_A& waveform) {
+    // The driver fitted it against its limits before queuing it; the limits do not matter to
+    // the slots themselves, so infinite ones here only recompute the same slots.
+    CoilCurrents_A no_limit{};
+    no_limit.fill(std::numeric_limits<double>::infinity());
+    staged_ = serialtransfer::fitRollingField(waveform, full_scale_A_, no_limit,
+                                              rollingFirmwareOf(firmware_))
+                  .slots;
+}
+
 std::uint16_t SerialTransferLink::encode(LinkRequest request, const CoilCurrents_A& currents_A,
                                          std::vector<std::uint8_t>& out) {
     CoilCurrents_A sent = currents_A;
     switch (request) {
         case LinkRequest::Hello:
         case LinkRequest::Arm:
+            return 0;  // the firmware has none of these
         case LinkRequest::SetWaveform:
-            return 0;  // the firmware has none of these (its own rolling slots are not used)
+            rolling_ = true;
+            break;
         case LinkRequest::Disarm:
+            rolling_ = false;  // zeros in every slot: field, rolling and coil slots alike
             sent = CoilCurrents_A{};
             break;
         case LinkRequest::SetCurrents:
+            rolling_ = false;
+            break;
         case LinkRequest::Heartbeat:
         case LinkRequest::StatusRequest:
             break;  // the command again: the firmware keeps the last one anyway
+    }
+    if (rolling_) {
+        serialtransfer::appendPacket(out, kCommandPacketId,
+                                     serialtransfer::encodeCommandPayload(
+                                         layout_, serialtransfer::valuesForRollingField(staged_)));
+        return 0;
     }
     const serialtransfer::FieldValues values =
         firmware_ == SerialTransferFirmware::MainNewArduino

@@ -5,13 +5,21 @@
 //    and sign; it streams six measured currents every 20 ms, which are STATUS, never the
 //    answer to a command;
 //  - main2: 10 floats, field-level slots only (pair duties), and it never replies.
+// A rotating field goes out in the firmware's own rolling slots (SerialTransferRollingField.h)
+// when it fits them; the command then repeated (keepAlive) is that one, until a current
+// command or a stop (zeros in every slot) replaces it.
 
 #include "LinkProtocol.h"
 #include "microsteer/coils/SerialTransferProtocol.h"
+#include "microsteer/coils/SerialTransferRollingField.h"
 
 namespace microsteer::coils {
 
 enum class SerialTransferFirmware { MainNewArduino, Main2 };
+
+serialtransfer::RollingFirmware rollingFirmwareOf(SerialTransferFirmware firmware);
+// Whether `layout` has every slot a rotating field needs (a custom layout may not).
+bool layoutHasRollingSlots(const serialtransfer::Layout& layout, SerialTransferFirmware firmware);
 
 class SerialTransferLink final : public LinkProtocol {
   public:
@@ -26,7 +34,11 @@ class SerialTransferLink final : public LinkProtocol {
                          std::vector<std::uint8_t>& out) override;
     bool expectsReply(LinkRequest) const override { return false; }
     ReplyModel replyModel() const override;
-    LinkRequest keepAlive() const override { return LinkRequest::SetCurrents; }
+    // Heartbeat: the last command again, the rolling slots while they play.
+    LinkRequest keepAlive() const override { return LinkRequest::Heartbeat; }
+    // The waveform the next SetWaveform carries; it must fit (rollingFit(w) accepted it).
+    void stageWaveform(const CoilWaveform_A& waveform) override;
+
     void decode(std::span<const std::uint8_t> bytes, std::vector<LinkEvent>& out) override;
     std::uint64_t errors() const override { return decoder_.stats().errors() + bad_payloads_; }
     std::string name() const override;
@@ -37,6 +49,8 @@ class SerialTransferLink final : public LinkProtocol {
     CoilCurrents_A full_scale_A_;
     serialtransfer::Decoder decoder_;
     std::vector<serialtransfer::Packet> packets_;
+    serialtransfer::RollingFieldSlots staged_{};
+    bool rolling_{false};  // the last command sent was the rolling slots
     std::uint64_t bad_payloads_{0};
 };
 

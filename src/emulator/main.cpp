@@ -59,6 +59,8 @@ struct Options {
         "  a status every 20 ms; serialtransfer-main2: its older main2, 10 floats, field\n"
         "  slots, never a reply)\n"
         "  [--full-scale-A A]    SerialTransfer: each coil's current at duty 1 (5)\n"
+        "  [--log-slots yes]     SerialTransfer: log each command whose slots changed\n"
+        "  [--log-coils-ms N]    SerialTransfer: log the six coil outputs every N ms\n"
         "  [--max-current A] [--slew A_PER_S] [--noise A] [--seed N]\n"
         "  [--hello-max-current-mA N] report N mA per coil in HELLO (any int32: a\n"
         "                        faulty firmware; the limit applied stays --max-current)\n"
@@ -162,6 +164,15 @@ Options parse(int argc, char** argv) {
             if (std::string_view(v) != "yes")
                 usage("--waveform-unknown takes yes");
             o.config.understands_waveform = false;
+        } else if (a == "--log-slots") {
+            if (std::string_view(v) != "yes")
+                usage("--log-slots takes yes");
+            o.config.log_slot_changes = true;
+        } else if (a == "--log-coils-ms") {
+            const double ms = number("--log-coils-ms", v);
+            if (!(ms >= 1.0))
+                usage("--log-coils-ms is at least 1");
+            o.config.coil_log_period = Micros(static_cast<std::int64_t>(ms * 1000.0));
         } else if (a == "--fault-clock") {
             if (std::string_view(v) != "start" && std::string_view(v) != "arm")
                 usage("--fault-clock is start or arm");

@@ -646,6 +646,23 @@ std::optional<Result<coils::CommandedCurrents>> LoopCore::commandDeviceWaveform(
         return std::nullopt;
     const coils::CommandedWaveform cw =
         field_commander_.commandWaveform(*w, field_modes_.renderedPhase_rad());
+    if (coils_.rendersWaveforms() && !coils_.canRender(cw.waveform)) {
+        // This shape only (the lab firmware's equations): sample it, ask again next frame.
+        if (!waveform_sampled_) {
+            waveform_sampled_ = true;
+            const Result<void> why = coils_.applyWaveform(cw.waveform);  // refused: the reason
+            events_.coils("waveform", EventSeverity::Info,
+                          why ? "the device cannot render this waveform: sampled on the host"
+                              : why.error().message);
+        }
+        device_waveform_.reset();
+        return std::nullopt;
+    }
+    if (waveform_sampled_) {
+        waveform_sampled_ = false;
+        events_.coils("waveform", EventSeverity::Info,
+                      "the device renders the rotating field itself again");
+    }
     if (Result<void> r = coils_.applyWaveform(cw.waveform); !r) {
         if (coils_.rendersWaveforms())
             return Result<coils::CommandedCurrents>(r.error());

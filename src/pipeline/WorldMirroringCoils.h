@@ -26,6 +26,9 @@ class WorldMirroringCoils final : public coils::CoilDriver {
         return amplifier_->applyWaveform(waveform);
     }
     bool rendersWaveforms() const override { return amplifier_->rendersWaveforms(); }
+    bool canRender(const CoilWaveform_A& waveform) const override {
+        return amplifier_->canRender(waveform);
+    }
     void safeStop() noexcept override {
         amplifier_->safeStop();
         world_->setCoilCurrents(CoilCurrents_A{});

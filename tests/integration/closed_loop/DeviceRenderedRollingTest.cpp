@@ -154,11 +154,12 @@ TEST(DeviceRenderedRolling, AnAmplifierWithASmallLimitGetsAWaveformScaledToIt) {
     runner.stopCoils();
 }
 
-void expectHostSampledFallback(const std::vector<std::string>& emulator_args,
-                               std::string_view why) {
+void expectHostSampledFallback(const std::vector<std::string>& emulator_args, std::string_view why,
+                               std::string protocol = "v1") {
     Emulator emu(emulator_args);
     ASSERT_FALSE(emu.pty.empty());
     PipelineSettings settings = rollingOn(emu);
+    settings.coils.protocol = std::move(protocol);
     Result<Devices> devices = openDevices(settings);
     ASSERT_TRUE(devices.ok()) << devices.error().message;
     const std::shared_ptr<DeviceEventLog> log = devices->events;
@@ -196,6 +197,38 @@ TEST(DeviceRenderedRolling, AProtocol10AmplifierRollsBySetCurrentsAndTheLogSaysS
 
 TEST(DeviceRenderedRolling, ANackUnknownTypeFallsBackToSetCurrentsForTheSession) {
     expectHostSampledFallback({"--waveform-unknown", "yes"}, "NACK unknown type");
+}
+
+// The lab's main_new_arduino renders the roll from its own slots: "device" in telemetry, and one
+// command per change of the waveform (the emulator logs each command whose slots changed), not
+// one a frame.
+TEST(DeviceRenderedRolling, TheLabFirmwareRollsFromItsOwnSlotsNotFromAStaircase) {
+    Emulator emu({"--protocol", "serialtransfer", "--log-slots", "yes"});
+    ASSERT_FALSE(emu.pty.empty());
+    PipelineSettings settings = rollingOn(emu);
+    settings.coils.protocol = "serialtransfer";
+    Result<Devices> devices = openDevices(settings);
+    ASSERT_TRUE(devices.ok()) << devices.error().message;
+    LockstepRunner runner(std::move(devices.value()), settings);
+    steps(runner, 1);
+    runner.post(Arm{});
+    steps(runner, 30);
+    ASSERT_TRUE(runner.core().armed()) << runner.core().message();
+    EXPECT_EQ(runner.telemetry().field_rendering, "device");
+    EXPECT_TRUE(runner.telemetry().field_on);
+    const std::size_t ramp = emu.countSettled("slots:");  // zeros, then the amplitude ramp
+    EXPECT_GE(ramp, 2u);
+    EXPECT_LE(ramp, 8u);
+    steps(runner, 60);
+    EXPECT_EQ(emu.countSettled("slots:"), ramp);
+    runner.stopCoils();
+}
+
+// main2's rolling field has amplitude 1 (full scale): at the default limits (2 A of 5 A) it
+// cannot render the roll, so the loop samples it, and says why once.
+TEST(DeviceRenderedRolling, Main2AtTheDefaultLimitsRollsBySampledCommandsAndTheLogSaysSo) {
+    expectHostSampledFallback({"--protocol", "serialtransfer-main2"}, "amplitude 1",
+                              "serialtransfer-main2");
 }
 
 }  // namespace

@@ -44,6 +44,11 @@ struct AmplifierConfig {
     // v1 only: the SerialTransfer firmware has no watchdog, and neither does its emulation.
     std::chrono::microseconds watchdog{std::chrono::milliseconds(200)};
     double noise_sigma_A{0.002};
+    // SerialTransfer, for tests and people watching: log every command whose slots differ
+    // from the previous one ("slots: v0 v1 ..."), and the six coil outputs (host channels, A,
+    // without noise) every `coil_log_period` ("coil outputs A: ..."). Off by default.
+    bool log_slot_changes{false};
+    std::optional<std::chrono::microseconds> coil_log_period;
     std::uint64_t seed{1};
     double ambient_C{25.0};
     double heating_C_per_A2{0.5};  // steady-state rise per A^2 summed over coils

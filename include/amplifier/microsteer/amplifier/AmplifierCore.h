@@ -87,6 +87,8 @@ class AmplifierCore {
 
     void handleSerialTransfer(const coils::serialtransfer::Packet& packet, Micros now);
     void runLabFirmware(Micros now);
+    void monitorSlots(const coils::serialtransfer::Packet& packet, Micros now);
+    void monitorCoilOutputs(Micros now);
     void log(Micros at, AmplifierEventKind kind, std::string text);
     bool dropThisOne();
     void logWaveform(const portable::V1Frame& frame, bool accepted);
@@ -100,6 +102,8 @@ class AmplifierCore {
     coils::serialtransfer::Decoder st_decoder_;
     std::optional<LabFirmware> lab_firmware_;
     std::optional<Micros> last_status_sent_;
+    std::vector<std::uint8_t> last_slots_;  // config_.log_slot_changes
+    std::optional<Micros> last_coil_log_;   // config_.coil_log_period
     std::vector<std::uint8_t> output_;
     std::vector<AmplifierEvent> events_;
     std::mt19937_64 rng_;

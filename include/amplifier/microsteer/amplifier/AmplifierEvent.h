@@ -16,6 +16,7 @@ enum class AmplifierEventKind {
     Zeroed,
     Waveform,  // a SET_WAVEFORM accepted, or the waveform stopped
     Refused,   // a command refused (NACK)
+    Monitor,   // asked for: SerialTransfer slots that changed, the coil outputs
 };
 
 const char* toString(AmplifierEventKind kind);

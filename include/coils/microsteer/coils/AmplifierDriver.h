@@ -33,6 +33,7 @@
 #include "microsteer/coils/CurrentLimits.h"
 #include "microsteer/coils/ProtocolV1.h"
 #include "microsteer/coils/SerialTransferProtocol.h"
+#include "microsteer/coils/SerialTransferRollingField.h"
 
 namespace microsteer::coils {
 
@@ -97,12 +98,16 @@ class AmplifierDriver final : public CoilDriver {
     Result<void> apply(const CoilCurrents_A& currents_A) override;
     // Protocol v1 with an amplifier of version 1.1 or later (HELLO): SET_WAVEFORM, sent only
     // when the waveform differs from the one playing (a refresh only keeps it alive, as
-    // apply() does; HEARTBEAT feeds the amplifier's watchdog meanwhile). Refused, with
-    // rendersWaveforms() false, for the SerialTransfer profiles, a 1.0 amplifier, and once an
-    // amplifier answered SET_WAVEFORM with NACK unknown type (then the caller samples the field
-    // with apply()).
+    // apply() does; HEARTBEAT feeds the amplifier's watchdog meanwhile). The SerialTransfer
+    // profiles: the firmware's own rolling-field slots (SerialTransferRollingField.h), sent
+    // only when they change and repeated every command period like any command; a waveform
+    // those slots cannot render exactly is refused with the reason (canRender() false).
+    // Refused, with rendersWaveforms() false, for a 1.0 amplifier, once an amplifier answered
+    // SET_WAVEFORM with NACK unknown type, and for a SerialTransfer layout without the rolling
+    // slots (then the caller samples the field with apply()).
     Result<void> applyWaveform(const CoilWaveform_A& waveform) override;
     bool rendersWaveforms() const override;
+    bool canRender(const CoilWaveform_A& waveform) const override;
     void safeStop() noexcept override;
     CoilStatus status() const override;
     void statusInto(CoilStatus& out) const override;
@@ -130,6 +135,8 @@ class AmplifierDriver final : public CoilDriver {
     Result<void> acceptHello(const v1::HelloInfo& hello, const std::string& device);
     // The error applyWaveform() answers with, or nothing when waveforms go out.
     std::optional<Error> waveformRefusal() const;
+    // SerialTransfer: how the firmware's rolling slots would render `waveform` (limits_A_ held).
+    serialtransfer::RollingFieldFit rollingFit(const CoilWaveform_A& waveform) const;
     // The amplifier answered SET_WAVEFORM with NACK unknown type: none from now on.
     void waveformUnknownToTheAmplifier();
 
@@ -137,6 +144,7 @@ class AmplifierDriver final : public CoilDriver {
     const std::string description_;
     const WireProtocol protocol_;
     const serialtransfer::Layout layout_;
+    const bool layout_has_rolling_slots_;
     TransportFactory factory_;
 
     mutable std::mutex mutex_;

@@ -74,6 +74,11 @@ class CoilDriver {
     // Whether applyWaveform() can be used; false for good once the device said it cannot
     // (an applyWaveform() refused while this is false means "sample instead", not a fault).
     virtual bool rendersWaveforms() const { return false; }
+    // Whether this particular waveform can be rendered: a device may render only some shapes
+    // (the lab firmware's rolling-field equations: a circle of one amplitude on all axes, a
+    // bias only along its axis). False: the caller samples this one and may ask again for the
+    // next. Cheap and allocation-free (the loop asks every frame). Default: rendersWaveforms().
+    virtual bool canRender(const CoilWaveform_A&) const { return rendersWaveforms(); }
     // Zero every coil and disarm. Callable from any thread and any failure path; never throws.
     virtual void safeStop() noexcept = 0;
     // Latest known state (non-blocking).

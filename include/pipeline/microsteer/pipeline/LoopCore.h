@@ -180,6 +180,9 @@ class LoopCore {
     // The waveform the device renders now (the loop's newest command), if any.
     std::optional<CoilWaveform_A> device_waveform_;
     bool waveform_unsupported_{false};  // the device said it renders none: sample, this session
+    // The device renders some waveforms but not the one playing now (canRender false): it is
+    // sampled, and the reason was logged once, until a waveform it can render comes.
+    bool waveform_sampled_{false};
     TelemetrySample telemetry_{};
     LatencyWindow latencies_;
     // Processed frames per second from the frames' own timestamps (the HUD's fps).
