@@ -13,7 +13,13 @@ comment and the signature) that says why:
 Exit status: 0 when no function without an exemption is over the limit, 1 when one is,
 2 when a file cannot be parsed (unbalanced braces), which is reported, never skipped.
 
+A function that is known to be too long and waits for its split may be listed in a file of
+known cases (--known): one `path name max_lines reason...` per line, # for comments. It may
+then be as long as listed, not longer; a listed function that is gone or back under the limit
+is reported too, so the list only shrinks (CI runs the check with scripts/long-functions.txt).
+
     scripts/check-function-length.py              src/ and ui/ of this checkout
+    scripts/check-function-length.py --known scripts/long-functions.txt
     scripts/check-function-length.py --all FILE   every function of FILE with its length
 """
 
@@ -385,13 +391,30 @@ def functions_of(path):
     return parser.functions
 
 
+def read_known(path):
+    """{(path, name): (max_lines, reason)} from a file of known long functions."""
+    known = {}
+    for number, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1):
+        line = line.split("#", 1)[0].strip()
+        if not line:
+            continue
+        parts = line.split(None, 3)
+        if len(parts) < 4 or not parts[2].isdigit():
+            raise SystemExit(f"{path}:{number}: expected `path name max_lines reason`")
+        known[(parts[0], parts[1])] = (int(parts[2]), parts[3])
+    return known
+
+
 def main():
     here = pathlib.Path(__file__).resolve().parent.parent
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("paths", nargs="*", help="files or folders (default: src and ui)")
     ap.add_argument("--limit", type=int, default=80, help="longest allowed function (lines)")
     ap.add_argument("--all", action="store_true", help="list every function with its length")
+    ap.add_argument("--known", type=pathlib.Path, help="file of known long functions")
     args = ap.parse_args()
+    known = read_known(args.known) if args.known else {}
+    known_seen = set()
 
     roots = [pathlib.Path(p) for p in args.paths] or [here / "src", here / "ui"]
     files = []
@@ -417,13 +440,24 @@ def main():
                 print(f"{shown}:{fn.first_line}: {fn.name}: {fn.length} lines "
                       f"(body {fn.open_line}-{fn.close_line})")
             elif fn.length > args.limit:
-                if fn.exemption:
+                key = (str(shown), fn.name)
+                if key in known and fn.length <= known[key][0]:
+                    known_seen.add(key)
+                    exempt += 1
+                    print(f"{shown}:{fn.first_line}: {fn.name}: {fn.length} lines "
+                          f"(known, at most {known[key][0]}: {known[key][1]})")
+                elif fn.exemption:
                     exempt += 1
                     print(f"{shown}:{fn.first_line}: {fn.name}: {fn.length} lines "
                           f"(exempt: {fn.exemption})")
                 else:
                     over += 1
                     print(f"{shown}:{fn.first_line}: {fn.name}: {fn.length} lines")
+    for key in sorted(set(known) - known_seen):
+        if not args.all:
+            over += 1
+            print(f"{key[0]}: {key[1]}: listed as known but not over {args.limit} lines "
+                  f"(or longer than listed, above): update {args.known}")
     if not args.all:
         print(f"{over} function(s) over {args.limit} lines, {exempt} exempt, "
               f"in {len(files)} files", file=sys.stderr)

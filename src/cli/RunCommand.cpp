@@ -122,6 +122,7 @@ struct Totals {
     double wall_s{0.0};
     double latency_median_ms{0.0};
     double latency_p99_ms{0.0};
+    pipeline::SessionTimingFigures session{};
     std::string scheduling;  // the threaded loop's; empty in lockstep
 };
 
@@ -132,9 +133,16 @@ void printSummary(std::ostream& out, const Totals& totals, const TelemetrySample
     out << "achieved fps: " << (totals.wall_s > 0 ? totals.frames / totals.wall_s : 0.0) << "\n";
     out << "dropped frames: " << totals.dropped << "\n";
     out << "loop latency ms: median " << std::setprecision(3) << totals.latency_median_ms
-        << ", p99 " << totals.latency_p99_ms << "\n";
-    if (!totals.scheduling.empty())
+        << ", p99 " << totals.latency_p99_ms << " (last " << pipeline::LatencyWindow::kCapacity
+        << " frames); whole run: p99.9 " << totals.session.latency_ms_p999 << ", max "
+        << totals.session.latency_ms_max << "\n";
+    // Only the threaded loop waits for its frames: in lockstep a gap is the CPU's speed.
+    if (!totals.scheduling.empty()) {
+        out << "largest gap between processed frames: " << totals.session.largest_gap_ms << " ms ("
+            << std::setprecision(2) << totals.session.largest_gap_intervals
+            << " frame intervals)\n";
         out << "scheduling: " << totals.scheduling << "\n";
+    }
     out << std::setprecision(2);
     out << "robot: " << toString(last.track_state);
     if (last.track_state != RobotTrackState::NoSelection) {
@@ -297,6 +305,7 @@ int runLockstep(pipeline::Devices devices, const pipeline::PipelineSettings& set
     totals.wall_s = toSeconds(SteadyClock::now() - start);
     totals.latency_median_ms = runner.core().latencies().quantile(0.5);
     totals.latency_p99_ms = runner.core().latencies().quantile(0.99);
+    totals.session = runner.core().sessionTiming().figures();
     printSummary(out, totals, runner.telemetry(), end.reason);
     if (runner.framesUnreadable() > 0) {
         err << "microsteer-cli run: skipped " << runner.framesUnreadable()
@@ -391,6 +400,7 @@ int runThreaded(pipeline::Devices devices, const pipeline::PipelineSettings& set
         totals.dropped = last->statistics.frames_dropped;
         totals.latency_median_ms = last->statistics.latency_ms_median;
         totals.latency_p99_ms = last->statistics.latency_ms_p99;
+        totals.session = last->statistics.session;
         totals.scheduling = last->scheduling;
     }
     printSummary(out, totals, last ? last->telemetry : TelemetrySample{}, end_reason);

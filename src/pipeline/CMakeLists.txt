@@ -17,6 +17,7 @@ add_library(microsteer_pipeline STATIC
   OverlayBuilder.cpp
   PacedFrameSource.cpp
   PathFile.cpp
+  SessionTiming.cpp
   SettingsJson.cpp
   SettingsRanges.cpp
   SnapshotRecorder.cpp

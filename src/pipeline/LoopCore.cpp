@@ -436,8 +436,10 @@ const TelemetrySample& LoopCore::steer(const camera::Frame& frame, SteadyTime av
     const FieldDecision decision = decideField(frame, update);
     writeField(frame, update, decision);
 
-    t.loop_latency_ms = Milliseconds(SteadyClock::now() - available_at).count();
+    const SteadyTime commanded_at = SteadyClock::now();
+    t.loop_latency_ms = Milliseconds(commanded_at - available_at).count();
     latencies_.add(t.loop_latency_ms);
+    session_timing_.add(frame.sequence, frame.source_time_s, commanded_at, t.loop_latency_ms);
     recordTruth(frame);
     return t;
 }
@@ -728,6 +730,7 @@ void LoopCore::fillSnapshot(LoopSnapshot& s) const {
     coils_.statusInto(s.coils);
     s.statistics.latency_ms_median = latencies_.quantile(0.5);
     s.statistics.latency_ms_p99 = latencies_.quantile(0.99);
+    s.statistics.session = session_timing_.figures();
     s.statistics.fps = frame_rate_.fps();
     s.message = message_;
     s.fault = fault_;

@@ -63,3 +63,24 @@ if(MICROSTEER_BUILD_GUI)
     INCLUDE microsteer/input/Gamepad.h ALLOWED)
   microsteer_wall_probe(ui_cannot_see_sdl PART microsteer_ui INCLUDE SDL.h)
 endif()
+
+# No function in src/ or ui/ over 80 lines (scripts/check-function-length.py), except the
+# ones scripts/long-functions.txt lists with the length they may not exceed. The probe below
+# proves the check can fail: a generated 90-line function must be reported.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  set(checker ${PROJECT_SOURCE_DIR}/scripts/check-function-length.py)
+  add_test(NAME Style.FunctionLength
+           COMMAND ${Python3_EXECUTABLE} ${checker} --known ${PROJECT_SOURCE_DIR}/scripts/long-functions.txt)
+  set(long_function "int ninetyLines(int x) {\n")
+  foreach(i RANGE 1 87)
+    string(APPEND long_function "    x += ${i};\n")
+  endforeach()
+  string(APPEND long_function "    return x;\n}\n")
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/ninety_line_function.cpp "${long_function}")
+  add_test(NAME Style.FunctionLengthCheckCanFail
+           COMMAND ${Python3_EXECUTABLE} ${checker} ${CMAKE_CURRENT_BINARY_DIR}/ninety_line_function.cpp)
+  set_tests_properties(Style.FunctionLengthCheckCanFail PROPERTIES
+    PASS_REGULAR_EXPRESSION "ninetyLines: 90 lines")
+  set_tests_properties(Style.FunctionLength Style.FunctionLengthCheckCanFail PROPERTIES LABELS walls)
+endif()

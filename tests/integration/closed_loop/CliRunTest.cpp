@@ -162,6 +162,11 @@ TEST(CliRun, ARawRecordingReplaysAsASource) {
     };
     EXPECT_EQ(number_after("frames: ") + number_after("dropped frames: "), 25) << paced.output;
     EXPECT_NE(paced.output.find(", paced)"), std::string::npos) << paced.output;
+    // The threaded loop reports the whole run's timing: the largest gap between two processed
+    // frames, at least one frame interval when frames came one by one.
+    const auto gap_at = paced.output.find("largest gap between processed frames: ");
+    ASSERT_NE(gap_at, std::string::npos) << paced.output;
+    EXPECT_NE(paced.output.find("whole run: p99.9 "), std::string::npos) << paced.output;
     EXPECT_EQ(paced.output.find("played at its frame rate"), std::string::npos) << paced.output;
     std::filesystem::remove_all(folder);
 }

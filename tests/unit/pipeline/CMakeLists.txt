@@ -3,6 +3,7 @@ microsteer_add_gtest(microsteer_pipeline_tests
     HudLayoutTest.cpp
     FrameRateMeterTest.cpp
     LatencyWindowTest.cpp
+    SessionTimingTest.cpp
     LatestFrameSlotTest.cpp
     LoopCoreSafetyTest.cpp
     LoopCoreSearchRegionTest.cpp

@@ -28,6 +28,7 @@
 #include "microsteer/pipeline/LoopFault.h"
 #include "microsteer/pipeline/LoopSnapshot.h"
 #include "microsteer/pipeline/PipelineSettings.h"
+#include "microsteer/pipeline/SessionTiming.h"
 #include "microsteer/vision/BlobDetector.h"
 #include "microsteer/vision/MultiObjectTracker.h"
 #include "microsteer/vision/RobotTracker.h"
@@ -72,6 +73,7 @@ class LoopCore {
     void fillSnapshot(LoopSnapshot& out) const;
     const TelemetrySample& telemetry() const { return telemetry_; }
     const LatencyWindow& latencies() const { return latencies_; }
+    const SessionTiming& sessionTiming() const { return session_timing_; }
     std::span<const vision::Detection> detections() const { return detections_; }
     const std::string& message() const { return message_; }
     bool armed() const { return armed_; }
@@ -182,6 +184,7 @@ class LoopCore {
     bool waveform_unsupported_{false};  // the device said it renders none: sample, this session
     TelemetrySample telemetry_{};
     LatencyWindow latencies_;
+    SessionTiming session_timing_;
     // Processed frames per second from the frames' own timestamps (the HUD's fps).
     FrameRateMeter frame_rate_;
     std::string message_;

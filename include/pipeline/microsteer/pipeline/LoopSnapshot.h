@@ -15,6 +15,7 @@
 #include "microsteer/core/Telemetry.h"
 #include "microsteer/pipeline/FrameCalibration.h"
 #include "microsteer/pipeline/LoopFault.h"
+#include "microsteer/pipeline/SessionTiming.h"
 
 namespace microsteer::pipeline {
 
@@ -26,6 +27,7 @@ struct LoopStatistics {
                                       // timestamps, over the last second (FrameRateMeter)
     double latency_ms_median{0.0};    // frame available -> coil command, recent window
     double latency_ms_p99{0.0};
+    SessionTimingFigures session{};  // since the loop started: tail latency, largest gap
 };
 
 // A rectangle of the image in pixel coordinates (origin at the centre of pixel (0,0)), so
