@@ -140,7 +140,9 @@ void printSummary(std::ostream& out, const Totals& totals, const TelemetrySample
     if (!totals.scheduling.empty()) {
         out << "largest gap between processed frames: " << totals.session.largest_gap_ms << " ms ("
             << std::setprecision(2) << totals.session.largest_gap_intervals
-            << " frame intervals)\n";
+            << " frame intervals, ending with the frame of " << std::setprecision(3)
+            << totals.session.largest_gap_frame_time_s << " s, steady clock "
+            << toSeconds(totals.session.largest_gap_ended_at.time_since_epoch()) << " s)\n";
         out << "scheduling: " << totals.scheduling << "\n";
     }
     out << std::setprecision(2);

@@ -19,8 +19,8 @@ OffsetEstimatorSettings offsetSettings(const ControllerSettings& s) {
     return o;
 }
 
-// Room for the longest velocity window at up to ~120 fps.
-constexpr std::size_t kPositionCapacity = 256;
+// Room for the longest velocity window (adaptive_window_max_s, 1.47 s) at up to ~340 fps.
+constexpr std::size_t kPositionCapacity = 512;
 
 }  // namespace
 
@@ -41,8 +41,9 @@ void AdaptiveController::setSettings(const ControllerSettings& s) {
 
 void AdaptiveController::observe(double time_s, LabVec_um position_um, bool learn_offset) {
     positions_.push(time_s, position_um);
-    const int n_max = std::min<int>(s_.adaptive_n_max, static_cast<int>(positions_.capacity()));
-    velocity_ = s_.adaptive_n ? positions_.adaptive(s_.target_heading_snr, s_.adaptive_n_min, n_max)
+    const int n_min = positions_.positionsWithin(s_.adaptive_window_min_s);
+    const int n_max = positions_.positionsWithin(s_.adaptive_window_max_s);
+    velocity_ = s_.adaptive_n ? positions_.adaptive(s_.target_heading_snr, n_min, n_max)
                               : positions_.window(s_.velocity_window_s);
     if (velocity_.valid && learn_offset && headingSteady()) {
         offset_.addSample(velocity_.start_time_s, velocity_.end_time_s, velocity_.velocity_um_s,

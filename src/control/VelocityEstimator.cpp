@@ -68,29 +68,36 @@ VelocityEstimate VelocityEstimator::window(double window_s) const {
     if (history_.empty()) {
         return {};
     }
+    return lastN(positionsWithin(window_s));
+}
+
+int VelocityEstimator::positionsWithin(double window_s) const {
+    if (history_.empty()) {
+        return 0;
+    }
     const double newest = history_.back().time_s;
     int n = 1;
     while (n < static_cast<int>(history_.size()) &&
            newest - history_.fromBack(static_cast<std::size_t>(n)).time_s <= window_s + 1e-9) {
         ++n;
     }
-    return lastN(n);
+    return n;
 }
 
 VelocityEstimate VelocityEstimator::adaptive(double target_snr, int n_min, int n_max) const {
     const int available = static_cast<int>(history_.size());
     const int hi = std::min(n_max, available);
-    VelocityEstimate best;
-    for (int n = std::max(3, n_min); n <= hi; ++n) {
-        best = lastN(n);
-        if (best.valid && best.heading_snr >= target_snr) {
-            return best;
+    int n = std::max(3, n_min);
+    if (n > hi) {
+        return lastN(hi);
+    }
+    for (;;) {
+        const VelocityEstimate e = lastN(n);
+        if ((e.valid && e.heading_snr >= target_snr) || n >= hi) {
+            return e.valid ? e : lastN(hi);
         }
+        n = std::min(hi, n + std::max(1, n / 32));
     }
-    if (!best.valid) {
-        best = lastN(hi);
-    }
-    return best;
 }
 
 }  // namespace microsteer::control

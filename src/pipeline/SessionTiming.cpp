@@ -37,6 +37,8 @@ void SessionTiming::add(std::uint64_t sequence, double source_time_s, SteadyTime
         if (frame_interval_s_ > 0.0 && gap_s > largest_gap_s_) {
             largest_gap_s_ = gap_s;
             largest_gap_interval_s_ = frame_interval_s_;
+            largest_gap_frame_time_s_ = source_time_s;
+            largest_gap_ended_at_ = commanded_at;
         }
         if (interval_s > 0.0)
             frame_interval_s_ =
@@ -70,6 +72,8 @@ SessionTimingFigures SessionTiming::figures() const {
     f.largest_gap_ms = largest_gap_s_ * 1e3;
     f.largest_gap_intervals =
         largest_gap_interval_s_ > 0.0 ? largest_gap_s_ / largest_gap_interval_s_ : 0.0;
+    f.largest_gap_frame_time_s = largest_gap_frame_time_s_;
+    f.largest_gap_ended_at = largest_gap_ended_at_;
     return f;
 }
 

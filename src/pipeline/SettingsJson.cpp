@@ -94,11 +94,19 @@ class Reader {
     void rejectUnknownKeys() const {
         for (const auto& [key, unused] : object_.items()) {
             if (std::find(used_.begin(), used_.end(), key) == used_.end())
-                throw BadKey(path_ + "." + key + ": unknown key");
+                throw BadKey(path_ + "." + key + ": unknown key" + renamedTo(path_ + "." + key));
         }
     }
 
   private:
+    // Keys of earlier versions that now have another name and unit: say which.
+    static std::string renamedTo(const std::string& old_key) {
+        if (old_key == "control.adaptive_n_min")
+            return " (now control.adaptive_window_min_s, in seconds: 0.1 is 4 frames at 30 fps)";
+        if (old_key == "control.adaptive_n_max")
+            return " (now control.adaptive_window_max_s, in seconds: 1.47 is 45 frames at 30 fps)";
+        return "";
+    }
     // Whether the JSON integer j is representable in T.
     template <class T>
     static bool fits(const json& j) {

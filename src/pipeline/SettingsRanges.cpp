@@ -183,8 +183,8 @@ Result<void> checkDetection(const PipelineSettings& s) {
 }
 
 Result<void> checkControlAndDevices(const PipelineSettings& s) {
-    if (s.control.adaptive_n_min > s.control.adaptive_n_max)
-        return invalid("control.adaptive_n_min is above control.adaptive_n_max");
+    if (s.control.adaptive_window_min_s > s.control.adaptive_window_max_s)
+        return invalid("control.adaptive_window_min_s is above control.adaptive_window_max_s");
     if (const auto& roi = s.source.genicam.roi; roi && (roi->width_px < 1 || roi->height_px < 1))
         return invalid("source.genicam_roi_px: width and height must be at least 1 px");
     if (Result<void> source = checkSourceSpec(s.source.spec); !source)

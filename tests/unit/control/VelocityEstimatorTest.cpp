@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -97,6 +98,46 @@ TEST(VelocityEstimator, AdaptiveWindowGrowsWithTheNoise) {
     // SNR grows like sqrt(T): 25x the diffusion needs several times the window.
     EXPECT_LT(quiet, noisy);
     EXPECT_GE(noisy, 2 * quiet);
+}
+
+// The adaptive window's bounds are durations: at 200 fps the same Brownian swimmer gets a
+// window as long in seconds as at 30 fps (more positions), so its velocity is as good. With
+// the bounds as frame counts (4..45) the 200 fps window was cut at 0.22 s.
+TEST(VelocityEstimator, AdaptiveWindowSpansTheSameTimeAtAnyFrameRate) {
+    const auto chosenSpan_s = [](double fps) {
+        std::mt19937 rng(5);
+        std::normal_distribution<double> n01(0.0, 1.0);
+        VelocityEstimator est(512);
+        LabVec_um p{};
+        const double dt = 1.0 / fps;
+        for (int k = 0; k < static_cast<int>(3.0 * fps); ++k) {
+            p += LabVec_um{3.0 * dt, 0.0} +
+                 LabVec_um{n01(rng), n01(rng)} * std::sqrt(2.0 * 0.3 * dt);
+            est.push(k * dt, p);
+        }
+        const VelocityEstimate e =
+            est.adaptive(8.0, est.positionsWithin(0.1), est.positionsWithin(1.47));
+        EXPECT_TRUE(e.valid);
+        return e.end_time_s - e.start_time_s;
+    };
+    const double at30 = chosenSpan_s(30.0);
+    const double at200 = chosenSpan_s(200.0);
+    EXPECT_GT(at30, 0.5);  // a slow, noisy swimmer: a long window, far above 45 frames at 200 fps
+    EXPECT_GT(at200, 0.5 * at30);
+    EXPECT_LT(at200, 2.0 * at30);
+}
+
+TEST(VelocityEstimator, PositionsWithinCountsTheNewestSpan) {
+    VelocityEstimator est(64);
+    EXPECT_EQ(est.positionsWithin(1.0), 0);
+    for (int k = 0; k < 50; ++k)
+        est.push(k / 30.0, {k * 0.1, 0.0});
+    EXPECT_EQ(est.positionsWithin(0.0), 1);
+    EXPECT_EQ(est.positionsWithin(0.1), 4);    // 3 intervals of 1/30 s
+    EXPECT_EQ(est.positionsWithin(1.47), 45);  // 44 intervals: 1.4667 s
+    EXPECT_EQ(est.positionsWithin(100.0), 50);
+    // The longest window of an adaptive search that never reaches its target is n_max.
+    EXPECT_EQ(est.adaptive(std::numeric_limits<double>::infinity(), 4, 45).samples, 45);
 }
 
 }  // namespace

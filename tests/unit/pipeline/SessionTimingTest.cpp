@@ -64,6 +64,8 @@ TEST(SessionTiming, LargestGapIsInWallTimeAndInFrameIntervals) {
     SessionTimingFigures f = s.timing.figures();
     EXPECT_NEAR(f.largest_gap_ms, 12.5, 1e-9);
     EXPECT_NEAR(f.largest_gap_intervals, 2.5, 1e-9);
+    EXPECT_NEAR(f.largest_gap_frame_time_s, 51 * 0.005, 1e-12);  // the 51st frame ended it
+    EXPECT_EQ(f.largest_gap_ended_at, SteadyTime{} + milliseconds(250) + microseconds(12'500));
 
     // A dropped frame (the sequence skips one) shows as a gap of two intervals.
     FakeSession d;

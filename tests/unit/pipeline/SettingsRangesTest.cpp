@@ -258,10 +258,14 @@ TEST(SettingsRanges, RulesThatTieSettingsTogether) {
     EXPECT_NE(error(R"({"simulation": {"start_position_um": [5000, 10]}})")
                   .find("simulation.start_position_um"),
               std::string::npos);
-    EXPECT_NE(error(R"({"control": {"adaptive_n_min": 50, "adaptive_n_max": 10}})")
-                  .find("control.adaptive_n_min"),
+    EXPECT_NE(error(R"({"control": {"adaptive_window_min_s": 2, "adaptive_window_max_s": 1}})")
+                  .find("control.adaptive_window_min_s"),
               std::string::npos);
     EXPECT_NE(error(R"({"tracking": {"roi_size_um": 5000}})").find("tracking.roi_size_um"),
+              std::string::npos);
+    // A key of an earlier version says what it is now called.
+    EXPECT_NE(error(R"({"control": {"adaptive_n_max": 45}})")
+                  .find("control.adaptive_n_max: unknown key (now control.adaptive_window_max_s"),
               std::string::npos);
 }
 

@@ -42,8 +42,12 @@ struct ControllerSettings {
     bool adaptive_n{true};
     // SNR 8 is a heading noise of about 1/8 rad = 7 deg per sample, averaged further below.
     double target_heading_snr{8.0};
-    int adaptive_n_min{4};
-    int adaptive_n_max{45};
+    // The N it picks spans at least / at most this long (first to last position). In seconds,
+    // not frames, so a faster camera averages over as long a time with more positions: as
+    // frame counts (4 and 45, these spans at 30 fps) a 200 fps camera was held to 0.22 s
+    // and its velocity was noisier than at 30 fps (docs/performance.md, "Frame rate").
+    double adaptive_window_min_s{0.1};
+    double adaptive_window_max_s{1.47};
 
     // --- paper-as-coded (the authors' code; see PaperAsCodedController) ---
     int as_coded_velocity_frames{15};

@@ -40,7 +40,11 @@ class VelocityEstimator {
     VelocityEstimate lastNBefore(int n, int skip_newest) const;
     // Over the positions no older than window_s before the newest one.
     VelocityEstimate window(double window_s) const;
+    // How many positions that is (1 with a single position, 0 when empty).
+    int positionsWithin(double window_s) const;
     // The smallest n in [n_min, n_max] whose heading SNR reaches target_snr (n_max if none).
+    // Above 64 positions n is tried in steps of n/32 (3 %), so a fast camera's long window
+    // costs tens of estimates a frame, not hundreds.
     VelocityEstimate adaptive(double target_snr, int n_min, int n_max) const;
 
   private:

@@ -26,6 +26,10 @@ struct SessionTimingFigures {
     // That gap over the camera's frame interval (from the frames' own timestamps): 1.0 is a
     // frame on time, 2.0 a frame missed or held up for a whole interval.
     double largest_gap_intervals{0.0};
+    // The timestamp (the source's seconds) of the frame that ended it, and when its command
+    // went out (the steady clock: CLOCK_MONOTONIC on Linux, to set beside a system trace).
+    double largest_gap_frame_time_s{0.0};
+    SteadyTime largest_gap_ended_at{};
 };
 
 class SessionTiming {
@@ -63,6 +67,8 @@ class SessionTiming {
     double frame_interval_s_{0.0};
     double largest_gap_s_{0.0};
     double largest_gap_interval_s_{0.0};  // the frame interval when that gap happened
+    double largest_gap_frame_time_s_{0.0};
+    SteadyTime largest_gap_ended_at_{};
 };
 
 }  // namespace microsteer::pipeline
