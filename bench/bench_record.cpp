@@ -429,9 +429,10 @@ void BM_App30fps(benchmark::State& state) {
                 baseline->submit({s->frame, std::move(scene)});
             }
         });
-        loop.post(pipeline::SelectRobotAt{PixelVec{640.0, 512.0}});
-        loop.post(pipeline::SetTarget{image_to_lab.toLab(ImageMicrons{150.0, 150.0})});
-        loop.post(pipeline::Arm{});
+        // Three commands into an empty queue before start: it cannot be full.
+        (void)loop.post(pipeline::SelectRobotAt{PixelVec{640.0, 512.0}}).ok();
+        (void)loop.post(pipeline::SetTarget{image_to_lab.toLab(ImageMicrons{150.0, 150.0})}).ok();
+        (void)loop.post(pipeline::Arm{}).ok();
         const double cpu0 = processCpu_s();
         loop.start();
         {

@@ -103,9 +103,16 @@ PortState ClosedLoopPort::state() const {
     return s;
 }
 
+// A command the loop's queue refuses (full: no frame has reached the loop for a while) is
+// said in the event log, which the window shows; the loop itself never waits for the GUI.
 void ClosedLoopPort::post(pipeline::LoopCommand command) {
     if (const std::shared_ptr<pipeline::ClosedLoop> loop = current())
-        loop->post(std::move(command));
+        postTo(*loop, std::move(command));
+}
+
+void ClosedLoopPort::postTo(pipeline::ClosedLoop& loop, pipeline::LoopCommand command) {
+    if (Result<void> posted = loop.post(std::move(command)); !posted)
+        events_->append("loop", "command refused", EventSeverity::Warning, posted.error().message);
 }
 
 void ClosedLoopPort::selectRobotAt(PixelVec point_px, double radius_px) {
@@ -375,7 +382,7 @@ void ClosedLoopPort::runRestart(const Job& job) {
             loop_ = std::move(loop);
             world_ = std::move(world);
             // The loop started in the field mode of its settings; a script is not a setting.
-            loop_->post(pipeline::SetFieldMode{settings_.field, field_script_});
+            postTo(*loop_, pipeline::SetFieldMode{settings_.field, field_script_});
             settings_.tracking = started.tracking;
             startup_report_ = std::move(startup.report);
             state_.loop = PortState::Loop::Running;

@@ -81,6 +81,7 @@ class ClosedLoopPort : public LoopPort {
     explicit ClosedLoopPort(DeviceOpener opener);
     std::shared_ptr<pipeline::ClosedLoop> current() const;
     void post(pipeline::LoopCommand command);
+    void postTo(pipeline::ClosedLoop& loop, pipeline::LoopCommand command);
     void enqueue(Job job);
     void work(std::stop_token stop);
     void runRestart(const Job& job);

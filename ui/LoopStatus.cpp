@@ -80,6 +80,8 @@ QString progressLine(const PortState& port, SteadyTime now) {
 }
 
 QString armedText(const TelemetrySample& t) {
+    if (t.field_off_reason == FieldOffReason::Arming)
+        return QObject::tr("arming… (field off until the coils confirm)");
     if (!t.armed)
         return QObject::tr("disarmed");
     return t.field_on ? QObject::tr("ARMED · field on") : QObject::tr("ARMED · field off");

@@ -615,9 +615,11 @@ void MainWindow::applyStatus(bool redraw) {
     } else {
         bars_->setCurrents({}, {});
     }
+    const bool arming = current && shown_->telemetry.field_off_reason == FieldOffReason::Arming;
     control_->showReadiness(armBlocker().value_or(
-        current && shown_->telemetry.armed ? tr("Armed: the field follows the controller.")
-                                           : tr("Ready to arm (Ctrl+A).")));
+        arming ? tr("Arming: the field stays off until the coils confirm.")
+        : current && shown_->telemetry.armed ? tr("Armed: the field follows the controller.")
+                                             : tr("Ready to arm (Ctrl+A).")));
     showRobot();
     updateBanner();
 }

@@ -165,12 +165,41 @@ void AmplifierCore::receive(std::span<const std::uint8_t> bytes, Micros now) {
 void AmplifierCore::FrameGate::onFrame(const portable::V1Frame& frame) {
     if (core_.dropThisOne())
         return;
+    if (core_.holdArm(frame))
+        return;
     core_.peer_.handle(frame, core_.now_.count());
     if (frame.type == static_cast<std::uint8_t>(v1::MessageType::SetWaveform)) {
         core_.logWaveform(frame, core_.peer_.waveformPlaying() &&
                                      core_.peer_.lastAppliedSequence() == frame.sequence);
     }
     core_.noteWaveformStopped();
+}
+
+bool AmplifierCore::holdArm(const portable::V1Frame& frame) {
+    if (config_.arm_reply_delay <= Micros{0})
+        return false;
+    if (frame.type == static_cast<std::uint8_t>(v1::MessageType::Disarm) && held_arm_) {
+        held_arm_.reset();
+        log(now_, AmplifierEventKind::Disarmed, "ARM cancelled by DISARM before it was acted on");
+        return false;
+    }
+    if (frame.type != static_cast<std::uint8_t>(v1::MessageType::Arm) || peer_.armed())
+        return false;
+    if (!held_arm_) {
+        held_arm_due_ = now_ + config_.arm_reply_delay;
+        log(now_, AmplifierEventKind::Refused,
+            "ARM held for " + ms(config_.arm_reply_delay) + " (a slow amplifier)");
+    }
+    held_arm_ = frame;  // the newest resend: the sequence the host waits for
+    return true;
+}
+
+void AmplifierCore::releaseHeldArm(Micros now) {
+    if (!held_arm_ || now < held_arm_due_)
+        return;
+    const portable::V1Frame arm = *held_arm_;
+    held_arm_.reset();
+    peer_.handle(arm, now.count());  // arms and acknowledges now
 }
 
 void AmplifierCore::noteWaveformStopped() {
@@ -297,6 +326,7 @@ void AmplifierCore::tick(Micros now) {
     }
     // The watchdog and the slew toward the setpoints: the firmware's own code. The peer arms
     // only on a v1 ARM, so under SerialTransfer its watchdog never fires (that firmware has none).
+    releaseHeldArm(now);
     peer_.tick(now.count());
     noteWaveformStopped();  // the watchdog, a latched fault
 

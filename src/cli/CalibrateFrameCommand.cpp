@@ -13,6 +13,7 @@
 #include "ArgParser.h"
 #include "Commands.h"
 #include "FaultReport.h"
+#include "PostCommand.h"
 #include "ProgressLine.h"
 #include "SessionOptions.h"
 #include "SignalWatch.h"
@@ -56,9 +57,16 @@ double deg(double rad) {
 template <class Loop, class Step>
 Outcome calibrate(Loop& loop, PixelVec select_px, const Plan& plan, SignalWatch& signals, Step step,
                   std::ostream& err) {
-    loop.post(pipeline::SelectRobotAt{select_px});
-    loop.post(pipeline::Arm{});
-    loop.post(pipeline::CalibrateFrame{plan.calibration});
+    Outcome outcome;
+    for (pipeline::LoopCommand c :
+         {pipeline::LoopCommand{pipeline::SelectRobotAt{select_px}},
+          pipeline::LoopCommand{pipeline::Arm{}},
+          pipeline::LoopCommand{pipeline::CalibrateFrame{plan.calibration}}}) {
+        if (Result<void> posted = postCommand(loop, std::move(c)); !posted) {
+            outcome.ended = posted.error().message;
+            return outcome;
+        }
+    }
     ProgressLine progress(err, "calibrate-frame: headings",
                           static_cast<std::uint64_t>(plan.calibration.headings),
                           ProgressLine::isTerminal(STDERR_FILENO));
@@ -66,7 +74,6 @@ Outcome calibrate(Loop& loop, PixelVec select_px, const Plan& plan, SignalWatch&
     const double limit_s = 2.0 * per_heading_s * plan.calibration.headings + 10.0;
     const SteadyTime start = SteadyClock::now();
     int shown = 0;
-    Outcome outcome;
     std::optional<double> first_t;
     while (true) {
         if (signals.pending() != 0) {

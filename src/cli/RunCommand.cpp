@@ -9,12 +9,14 @@
 #include <limits>
 #include <optional>
 #include <thread>
+#include <vector>
 
 #include "ArgParser.h"
 #include "Commands.h"
 #include "EventPrinter.h"
 #include "FaultReport.h"
 #include "FieldModeOptions.h"
+#include "PostCommand.h"
 #include "SessionOptions.h"
 #include "SignalWatch.h"
 #include "microsteer/control/GoalCheck.h"
@@ -151,20 +153,26 @@ void printSummary(std::ostream& out, const Totals& totals, const TelemetrySample
         out << "ended: " << end_reason << "\n";
 }
 
-void postPlan(const RunPlan& plan, const ImageToLab& image_to_lab, auto& loop) {
-    loop.post(pipeline::SetFieldMode{plan.field, plan.script});
+Result<void> postPlan(const RunPlan& plan, const ImageToLab& image_to_lab, auto& loop) {
+    std::vector<pipeline::LoopCommand> commands;
+    commands.emplace_back(pipeline::SetFieldMode{plan.field, plan.script});
     if (plan.select_px)
-        loop.post(pipeline::SelectRobotAt{*plan.select_px});
+        commands.emplace_back(pipeline::SelectRobotAt{*plan.select_px});
     if (plan.target)
-        loop.post(pipeline::SetTarget{image_to_lab.toLab(*plan.target)});
+        commands.emplace_back(pipeline::SetTarget{image_to_lab.toLab(*plan.target)});
     if (!plan.path.empty()) {
         std::vector<LabVec_um> path_um;
         for (const ImageMicrons& p : plan.path)
             path_um.push_back(image_to_lab.toLab(p));
-        loop.post(pipeline::SetPath{std::move(path_um)});
+        commands.emplace_back(pipeline::SetPath{std::move(path_um)});
     }
     if (plan.arm)
-        loop.post(pipeline::Arm{});
+        commands.emplace_back(pipeline::Arm{});
+    for (pipeline::LoopCommand& c : commands) {
+        if (Result<void> posted = postCommand(loop, std::move(c)); !posted)
+            return posted;
+    }
+    return {};
 }
 
 // The controller's own rule (control/GoalCheck.h), applied before the run so that a target
@@ -273,7 +281,10 @@ int runLockstep(pipeline::Devices devices, const pipeline::PipelineSettings& set
                 std::ostream& err) {
     const ImageToLab image_to_lab = devices.image_to_lab;
     pipeline::LockstepRunner runner(std::move(devices), settings);
-    postPlan(plan, image_to_lab, runner);
+    if (Result<void> posted = postPlan(plan, image_to_lab, runner); !posted) {
+        err << "microsteer-cli run: " << posted.error().message << "\n";
+        return 1;
+    }
     std::optional<RawFrameWriter> writer;
     if (!plan.write_frames.empty())
         writer.emplace(plan.write_frames);
@@ -375,7 +386,10 @@ int runThreaded(pipeline::Devices devices, const pipeline::PipelineSettings& set
         if (snapshot_recorder)
             snapshot_recorder->record(*s);
     });
-    postPlan(plan, image_to_lab, loop);
+    if (Result<void> posted = postPlan(plan, image_to_lab, loop); !posted) {
+        err << "microsteer-cli run: " << posted.error().message << "\n";
+        return 1;
+    }
     const SteadyTime start = SteadyClock::now();
     loop.start();
     const std::string end_reason = watchUntilDone(loop, plan, signals, start, events, err);

@@ -262,20 +262,32 @@ Result<void> AmplifierDriver::waitConnected(milliseconds timeout) {
     return {};
 }
 
-Result<void> AmplifierDriver::arm() {
-    std::unique_lock lock(mutex_);
+void AmplifierDriver::requestArm() {
+    const std::lock_guard lock(mutex_);
     if (connection_ != Connection::Connected || !status_.connected) {
-        return makeError(ErrorCategory::Disconnected, "cannot arm: the amplifier on " +
-                                                          description_ + " is not connected (" +
-                                                          status_.message + ")");
+        arm_refused_ = makeError(ErrorCategory::Disconnected,
+                                 "cannot arm: the amplifier on " + description_ +
+                                     " is not connected (" + status_.message + ")");
+        return;
     }
-    const std::uint64_t ticket = ++arm_requested_;
+    arm_refused_.reset();
+    arm_stop_generation_ = stop_generation_.load();
+    ++arm_requested_;
     wakeup_->notify();
-    const auto wait = options_.arm_timeout + milliseconds(500);
-    if (!result_cv_.wait_for(lock, wait, [&] { return arm_done_ >= ticket; })) {
-        return makeError(ErrorCategory::Timeout, "the amplifier did not confirm ARM");
-    }
-    return arm_result_;
+}
+
+ArmProgress AmplifierDriver::armProgress() const {
+    const std::lock_guard lock(mutex_);
+    if (arm_refused_)
+        return ArmProgress::failed(*arm_refused_);
+    // A stop since the request cancelled it, whatever the I/O thread has done with it yet.
+    if (arm_requested_ == 0 || stop_generation_.load() != arm_stop_generation_)
+        return {};
+    if (arm_done_ < arm_requested_)
+        return ArmProgress::pending();
+    if (!arm_result_)
+        return ArmProgress::failed(arm_result_.error());
+    return armed_.load() ? ArmProgress::armed() : ArmProgress{};
 }
 
 Result<void> AmplifierDriver::apply(const CoilCurrents_A& currents_A) {
@@ -657,6 +669,7 @@ void AmplifierDriver::run() {
 
         // 2. Arm requests.
         std::uint64_t arm_ticket = 0;
+        bool arm_cancelled = false;  // a stop came after the request: it never goes out
         std::uint64_t query_ticket = 0;
         CoilCurrents_A new_currents{};
         bool have_currents = false;
@@ -664,8 +677,10 @@ void AmplifierDriver::run() {
         bool have_waveform = false;
         {
             const std::lock_guard lock(mutex_);
-            if (arm_requested_ > io.handled_arm)
+            if (arm_requested_ > io.handled_arm) {
                 arm_ticket = arm_requested_;
+                arm_cancelled = arm_stop_generation_ != stop_generation_.load();
+            }
             if (query_requested_ > io.handled_query)
                 query_ticket = query_requested_;
             if (currents_pending_) {
@@ -679,7 +694,11 @@ void AmplifierDriver::run() {
                 have_waveform = true;
             }
         }
-        if (arm_ticket != 0) {
+        if (arm_ticket != 0 && arm_cancelled) {
+            io.handled_arm = arm_ticket;
+            finishArm(makeError(ErrorCategory::Transient,
+                                "arming cancelled: the coils were stopped before ARM went out"));
+        } else if (arm_ticket != 0) {
             io.handled_arm = arm_ticket;
             {
                 const std::lock_guard lock(mutex_);
@@ -800,6 +819,10 @@ void AmplifierDriver::run() {
                         e.sequence == *io.arm_sequence) {
                         io.armed = true;
                         io.armed_at_sequence = e.sequence;
+                        // The loop's commands are refused until now: the command lifetime
+                        // counts from the confirmation, however long the amplifier took.
+                        io.last_fresh_command = now;
+                        io.settle_since = now;
                         armed_.store(true);
                         {
                             const std::lock_guard lock(mutex_);

@@ -70,6 +70,8 @@ struct Options {
         "  [--disconnect-after S] close the pseudo-terminal after S seconds and exit\n"
         "  [--fault-clock start|arm] the S above count from the start (default) or\n"
         "                        from the host's first ARM\n"
+        "  [--arm-delay S]       v1: act on (and acknowledge) an ARM only S seconds after it\n"
+        "                        came; disarmed and answering everything else meanwhile\n"
         "  [--amplifier-version 1.0|1.1] v1: 1.0 is an old amplifier without\n"
         "                        SET_WAVEFORM (NACK unknown type); 1.1 (default) renders it\n"
         "  [--waveform-unknown yes] NACK SET_WAVEFORM as unknown type though HELLO says\n"
@@ -101,6 +103,10 @@ std::int32_t integer32(const char* flag, const char* text) {
         std::exit(2);
     }
     return static_cast<std::int32_t>(v);
+}
+
+Micros micros(double s) {
+    return Micros(static_cast<std::int64_t>(s * 1e6));
 }
 
 Options parse(int argc, char** argv) {
@@ -162,6 +168,8 @@ Options parse(int argc, char** argv) {
             if (std::string_view(v) != "yes")
                 usage("--waveform-unknown takes yes");
             o.config.understands_waveform = false;
+        } else if (a == "--arm-delay") {
+            o.config.arm_reply_delay = micros(number("--arm-delay", v));
         } else if (a == "--fault-clock") {
             if (std::string_view(v) != "start" && std::string_view(v) != "arm")
                 usage("--fault-clock is start or arm");
@@ -171,10 +179,6 @@ Options parse(int argc, char** argv) {
         }
     }
     return o;
-}
-
-Micros micros(double s) {
-    return Micros(static_cast<std::int64_t>(s * 1e6));
 }
 
 void logLine(Micros at, const std::string& text) {

@@ -6,8 +6,8 @@
 #include <mutex>
 #include <stdexcept>
 #include <thread>
-#include <vector>
 
+#include "CommandInbox.h"
 #include "LatestFrameSlot.h"
 #include "SnapshotPool.h"
 #include "microsteer/coils/ActuationModel.h"
@@ -94,10 +94,7 @@ class ClosedLoop::Impl {
         joinOrLeaveCaptureThread();
     }
 
-    void post(LoopCommand command) {
-        std::lock_guard lock(commands_mutex_);
-        commands_.push_back(std::move(command));
-    }
+    Result<void> post(LoopCommand command) { return commands_.post(std::move(command)); }
 
     void emergencyStop() noexcept {
         // Straight to the driver from this thread: the loop may be busy; the flag makes the
@@ -198,7 +195,6 @@ class ClosedLoop::Impl {
     }
 
     void steerUntilStopped() {
-        std::vector<LoopCommand> pending;
         core_.restartFrameWatchdog(SteadyClock::now());
         while (!stopping_) {
             LatestFrameSlot::Taken taken =
@@ -206,6 +202,7 @@ class ClosedLoop::Impl {
             if (emergency_requested_.exchange(false))
                 core_.emergencyStop();
             if (!taken.frame) {
+                retryHandOver();
                 if (taken.end) {
                     // The source ended or failed: nothing to steer on, so the field goes off.
                     const bool at_end = taken.end->category == ErrorCategory::EndOfStream;
@@ -223,13 +220,7 @@ class ClosedLoop::Impl {
                     publishSnapshot(nullptr);  // the stall, at once: no frame will carry it
                 continue;
             }
-            {
-                std::lock_guard lock(commands_mutex_);
-                pending.swap(commands_);
-            }
-            for (const LoopCommand& c : pending)
-                core_.handle(c, *taken.frame);
-            pending.clear();
+            commands_.drain([&](const LoopCommand& c) { core_.handle(c, *taken.frame); });
             core_.steer(*taken.frame, taken.available_at);
             core_.observe(*taken.frame);
             publishSnapshot(taken.frame);
@@ -246,9 +237,8 @@ class ClosedLoop::Impl {
         std::shared_ptr<LoopSnapshot> snapshot = snapshots_.acquire();
         core_.fillSnapshot(*snapshot);
         if (frame)
-            snapshot->frame = frame;
-        else if (auto previous = latestSnapshot())
-            snapshot->frame = previous->frame;
+            last_frame_ = frame;
+        snapshot->frame = last_frame_;
         snapshot->simulation = source_is_simulation_;
         snapshot->source_description = source_description_;
         snapshot->coil_description = coil_description_;
@@ -266,12 +256,31 @@ class ClosedLoop::Impl {
             ++frames_processed_;
         snapshot->statistics.frames_processed = frames_processed_;
         std::shared_ptr<const LoopSnapshot> published = std::move(snapshot);
-        {
-            std::lock_guard lock(snapshot_mutex_);
-            snapshot_ = published;
-        }
+        handOver(published);
         if (observer_ && notify_observer)
             observer_(published);
+    }
+
+    // The newest snapshot to the readers of latestSnapshot(). The loop thread only tries the
+    // lock a reader holds for a pointer copy: with a reader preempted while holding it (the GUI
+    // thread on a busy core) the snapshot waits for the next try (the next frame, or the next
+    // heartbeat while no frame comes) and the readers see the previous one meanwhile; the loop
+    // never waits. The last one (loop_ended) is always handed over: nothing follows it, and
+    // the coils are at zero by then.
+    void handOver(std::shared_ptr<const LoopSnapshot> published) {
+        std::unique_lock lock(snapshot_mutex_, std::try_to_lock);
+        if (!lock.owns_lock() && ended_)
+            lock.lock();
+        if (!lock.owns_lock()) {
+            not_handed_over_ = std::move(published);
+            return;
+        }
+        snapshot_ = std::move(published);
+        not_handed_over_.reset();
+    }
+    void retryHandOver() {
+        if (not_handed_over_)
+            handOver(not_handed_over_);
     }
 
     Devices devices_;  // its camera is in capture_
@@ -288,11 +297,13 @@ class ClosedLoop::Impl {
     std::thread capture_thread_;
     std::thread loop_thread_;
 
-    std::mutex commands_mutex_;
-    std::vector<LoopCommand> commands_;
+    CommandInbox commands_;
 
+    // Readers hold it for a shared_ptr copy; the loop thread only tries it (handOver).
     mutable std::mutex snapshot_mutex_;
     std::shared_ptr<const LoopSnapshot> snapshot_;
+    camera::FramePtr last_frame_;  // the newest frame published (the loop thread's, then stop's)
+    std::shared_ptr<const LoopSnapshot> not_handed_over_;  // the loop thread's (handOver)
     std::function<void(const std::shared_ptr<const LoopSnapshot>&)> observer_;
 
     const std::string source_description_;
@@ -318,8 +329,8 @@ void ClosedLoop::stop() {
 bool ClosedLoop::running() const {
     return impl_->running();
 }
-void ClosedLoop::post(LoopCommand command) {
-    impl_->post(std::move(command));
+Result<void> ClosedLoop::post(LoopCommand command) {
+    return impl_->post(std::move(command));
 }
 void ClosedLoop::emergencyStop() noexcept {
     impl_->emergencyStop();

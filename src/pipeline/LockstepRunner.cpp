@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <exception>
 #include <stdexcept>
+#include <thread>
 
 #include "microsteer/pipeline/FieldCommanderFactory.h"
 
@@ -12,6 +13,10 @@ namespace {
 // The longest single wait on the source: the frame watchdog and `interrupted` are looked at
 // between two.
 constexpr std::chrono::milliseconds kWaitSlice{50};
+// How long a step waits for the coils to answer an Arm. Drivers answer (or fail) within their
+// own timeout (an amplifier's arm_timeout, 3 s); this only bounds a driver that never does.
+constexpr std::chrono::seconds kArmWaitLimit{10};
+constexpr std::chrono::milliseconds kArmPoll{1};
 }  // namespace
 
 LockstepRunner::LockstepRunner(Devices devices, PipelineSettings settings)
@@ -123,8 +128,26 @@ void LockstepRunner::process(SteadyTime available_at) {
     for (const LoopCommand& c : pending_)
         core_.handle(c, *last_frame_);
     pending_.clear();
+    awaitArming();
     core_.steer(*last_frame_, available_at);
     core_.observe(*last_frame_);
+}
+
+// Lockstep is synchronous: the step that handles an Arm waits here, on the caller's thread, for
+// the coils' answer, so that it steers exactly as it did when arming blocked (simulated coils
+// answer at once; an amplifier within its arm timeout). The threaded loop never waits: it
+// steers with the field off until the answer comes (LoopCore::watchArming).
+void LockstepRunner::awaitArming() {
+    const SteadyTime give_up = SteadyClock::now() + kArmWaitLimit;
+    while (core_.arming()) {
+        if (SteadyClock::now() >= give_up) {
+            core_.abandonArming("the coils did not answer the arm request within " +
+                                std::to_string(kArmWaitLimit.count()) + " s");
+            return;
+        }
+        std::this_thread::sleep_for(kArmPoll);
+        core_.watchArming();
+    }
 }
 
 void LockstepRunner::fillSnapshot(LoopSnapshot& out) const {

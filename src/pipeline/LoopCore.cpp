@@ -114,30 +114,10 @@ void LoopCore::handle(const LoopCommand& command, const camera::Frame& current_f
                        has_goal_ = false;
                        goal_done_ = false;
                    },
-                   [&](const Arm&) {
-                       Result<void> armed = coils_.arm();
-                       if (!armed) {
-                           armed_ = false;
-                           setMessage("cannot arm the coils: " + armed.error().message);
-                           events_.coils("arm", EventSeverity::Fault, message_);
-                           return;
-                       }
-                       events_.coils("arm", EventSeverity::Info, "armed");
-                       events_.fieldOff();  // a new limited stretch starts from here
-                       armed_ = true;
-                       disarmed_because_ = FieldOffReason::NotArmed;
-                       handedness_.reset();
-                       last_command_source_time_s_.reset();
-                       // Arming is the explicit acknowledgement of the fault. A camera still
-                       // stalled fails again at the watchdog's next look.
-                       fault_.reset();
-                       stalled_ = false;
-                       field_modes_.stopped();  // a script plays again from its start
-                       setMessage("");
-                   },
+                   [&](const Arm&) { requestArming(); },
                    [&](const Disarm&) {
                        events_.coils("disarm", EventSeverity::Info, "disarmed on request");
-                       coils_.safeStop();
+                       stopCoils();
                        armed_ = false;
                        disarmed_because_ = FieldOffReason::NotArmed;
                    },
@@ -162,6 +142,78 @@ void LoopCore::handle(const LoopCommand& command, const camera::Frame& current_f
                    },
                },
                command);
+}
+
+// Arming never waits for the coils: the request goes out, the field stays off ("arming"), and
+// each frame looks at the answer (watchArming). Coils that arm at once (the simulated ones)
+// are armed before the frame steers, as when arm() blocked.
+void LoopCore::requestArming() {
+    coils_.requestArm();
+    arming_ = true;
+    watchArming();
+    if (arming_) {
+        setMessage("arming: waiting for the coils to confirm");
+        events_.coils("arm", EventSeverity::Info,
+                      "arm requested: waiting for the coils to confirm");
+    }
+}
+
+void LoopCore::watchArming() {
+    if (!arming_)
+        return;
+    const coils::ArmProgress progress = coils_.armProgress();
+    switch (progress.state) {
+        case coils::ArmState::Pending:
+            return;
+        case coils::ArmState::Armed:
+            arming_ = false;
+            becomeArmed();
+            return;
+        case coils::ArmState::Failed:
+            armingFailed(progress.failure.message);
+            return;
+        case coils::ArmState::None:
+            armingFailed("arming cancelled: the coils were stopped before they confirmed");
+            return;
+    }
+}
+
+void LoopCore::abandonArming(std::string_view why) {
+    if (arming_)
+        armingFailed(std::string(why));
+}
+
+void LoopCore::becomeArmed() {
+    events_.coils("arm", EventSeverity::Info, "armed");
+    events_.fieldOff();  // a new limited stretch starts from here
+    armed_ = true;
+    disarmed_because_ = FieldOffReason::NotArmed;
+    handedness_.reset();
+    last_command_source_time_s_.reset();
+    // Arming is the explicit acknowledgement of the fault. A camera still stalled fails again
+    // at the watchdog's next look.
+    fault_.reset();
+    stalled_ = false;
+    field_modes_.stopped();  // a script plays again from its start
+    setMessage("");
+}
+
+// Refused, unanswered or interrupted: the field stays off. Coils that were armed before this
+// request (a second Arm) are stopped, rather than left with a command nobody refreshes.
+void LoopCore::armingFailed(const std::string& why) {
+    arming_ = false;
+    if (armed_)
+        stopCoils();
+    armed_ = false;
+    setMessage("cannot arm the coils: " + why);
+    events_.coils("arm", EventSeverity::Fault, message_);
+}
+
+// Every stop of the coils from the loop also cancels a pending arm request (the driver
+// ignores a confirmation that arrives after the stop).
+void LoopCore::stopCoils() noexcept {
+    coils_.safeStop();
+    arming_ = false;
 }
 
 void LoopCore::setGoal(control::Goal goal, const camera::Frame& current_frame) {
@@ -201,7 +253,7 @@ void LoopCore::applyTrackingSettings(const TrackingSettings& tracking) {
 }
 
 void LoopCore::emergencyStop() noexcept {
-    coils_.safeStop();
+    stopCoils();
     if (armed_)
         events_.coils("e-stop", EventSeverity::Warning, "coils at zero and disarmed");
     events_.fieldOff();
@@ -221,7 +273,7 @@ void LoopCore::shutdown() noexcept {
 }
 
 void LoopCore::disarmBecause(FieldOffReason reason) noexcept {
-    coils_.safeStop();
+    stopCoils();
     device_waveform_.reset();
     if (armed_) {
         // NotArmed here is the loop's own end (shutdown without a fault).
@@ -378,7 +430,7 @@ void LoopCore::commandZero() {
 }
 
 void LoopCore::commandFailed(const Error& error) {
-    coils_.safeStop();
+    stopCoils();
     armed_ = false;
     disarmed_because_ = FieldOffReason::CoilFault;
     // A driver that has just faulted refuses the command as "not armed": its own message
@@ -398,7 +450,7 @@ void LoopCore::commandFailed(const Error& error) {
 void LoopCore::checkCoilHealth(const coils::CoilStatus& coil_status) {
     const bool faulted = !coil_status.connected || coil_status.fault_flags != 0;
     if (armed_ && (faulted || !coil_status.armed)) {
-        coils_.safeStop();
+        stopCoils();
         armed_ = false;
         disarmed_because_ = FieldOffReason::CoilFault;
         std::string why =
@@ -431,6 +483,7 @@ const TelemetrySample& LoopCore::steer(const camera::Frame& frame, SteadyTime av
     t.t_s = frame.source_time_s;
     t.frame_time = frame.capture_time;
 
+    watchArming();  // an Arm's answer, if it has come, counts from this frame on
     const vision::TrackUpdate update = readRobot(frame);
     readCoils();
     const FieldDecision decision = decideField(frame, update);
@@ -482,7 +535,9 @@ LoopCore::FieldDecision LoopCore::decideField(const camera::Frame& frame,
     const bool have_robot = tracked || update.status == vision::TrackStatus::Coasting;
     d.field_mode = field_modes_.mode();
     const FieldMode field_mode = d.field_mode;
-    d.calibration = calibrating();
+    // calibrate-frame (posted with its Arm) waits for the coils to confirm: its clock starts
+    // at its first step.
+    d.calibration = calibrating() && !arming_;
     if (d.calibration) {
         d.out = calibrationStep(frame.source_time_s, update);
         d.calibration = calibrating();
@@ -543,6 +598,8 @@ control::ControlOutput LoopCore::steerToGoal(double time_s, bool tracked) {
 // The first reason that holds, in order of precedence; an open-loop mode's own field (and its
 // reason) comes from openLoopField, which may replace the desired field.
 FieldOffReason LoopCore::whyTheFieldIsOff(const vision::TrackUpdate& update, FieldDecision& d) {
+    if (arming_)
+        return FieldOffReason::Arming;  // zeros until the coils confirm (also on a second Arm)
     if (!armed_)
         return disarmed_because_;
     if (!steersARobot(d.field_mode) && !d.calibration)

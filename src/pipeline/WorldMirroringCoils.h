@@ -18,7 +18,8 @@ class WorldMirroringCoils final : public coils::CoilDriver {
         : amplifier_(std::move(amplifier)), world_(std::move(world)) {}
     ~WorldMirroringCoils() override { safeStop(); }
 
-    Result<void> arm() override { return amplifier_->arm(); }
+    void requestArm() override { amplifier_->requestArm(); }
+    coils::ArmProgress armProgress() const override { return amplifier_->armProgress(); }
     Result<void> apply(const CoilCurrents_A& currents_A) override {
         return amplifier_->apply(currents_A);
     }

@@ -38,13 +38,19 @@ void SimulatedCoils::checkFaultLocked() const {
     message_ = "simulated amplifier reports overcurrent: coils stopped; arm() again to resume";
 }
 
-Result<void> SimulatedCoils::arm() {
+// A simulated amplifier answers at once: armed on return, as the lockstep trials rely on.
+void SimulatedCoils::requestArm() {
     const std::lock_guard lock(mutex_);
     checkFaultLocked();
     fault_flags_ = 0;
     armed_ = true;
     message_ = "armed";
-    return {};
+}
+
+coils::ArmProgress SimulatedCoils::armProgress() const {
+    const std::lock_guard lock(mutex_);
+    checkFaultLocked();
+    return armed_ ? coils::ArmProgress::armed() : coils::ArmProgress{};
 }
 
 Result<void> SimulatedCoils::apply(const CoilCurrents_A& currents_A) {

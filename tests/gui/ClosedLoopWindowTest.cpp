@@ -71,7 +71,8 @@ class LoggingCoils : public coils::CoilDriver {
   public:
     LoggingCoils(std::unique_ptr<coils::CoilDriver> inner, std::shared_ptr<CoilLog> log)
         : inner_(std::move(inner)), log_(std::move(log)) {}
-    Result<void> arm() override { return inner_->arm(); }
+    void requestArm() override { inner_->requestArm(); }
+    coils::ArmProgress armProgress() const override { return inner_->armProgress(); }
     Result<void> apply(const CoilCurrents_A& currents_A) override {
         Result<void> r = inner_->apply(currents_A);
         if (r) {

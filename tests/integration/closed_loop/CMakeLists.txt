@@ -11,6 +11,7 @@ microsteer_add_gtest(microsteer_closed_loop_tests
     CliFieldModesTest.cpp
     LabFirmwareSteeringTest.cpp
     DeviceRenderedRollingTest.cpp
+    SlowArmTest.cpp
     ${PROJECT_SOURCE_DIR}/tests/integration/coils_pty/ChildProcess.cpp
   LIBS microsteer_pipeline
   LABELS integration

@@ -96,9 +96,9 @@ TEST(ClosedLoopOnTheSimulatedWorld, TheThreadedLoopSteersInRealTimeAndStopsAtZer
     ClosedLoop loop(std::move(devices.value()), settings);
     std::atomic<int> observed{0};
     loop.setFrameObserver([&](const std::shared_ptr<const LoopSnapshot>&) { ++observed; });
-    loop.post(SelectRobotAt{image_to_lab.toPixels(start), 30.0});
-    loop.post(SetTarget{start + LabVec_um{60.0, 0.0}});
-    loop.post(Arm{});
+    ASSERT_TRUE(loop.post(SelectRobotAt{image_to_lab.toPixels(start), 30.0}).ok());
+    ASSERT_TRUE(loop.post(SetTarget{start + LabVec_um{60.0, 0.0}}).ok());
+    ASSERT_TRUE(loop.post(Arm{}).ok());
     loop.start();
     // Wait (bounded) until the loop has steered for a while.
     const SteadyTime give_up = SteadyClock::now() + std::chrono::seconds(20);
@@ -166,9 +166,9 @@ TEST(ClosedLoopOnTheSimulatedWorld, EmergencyStopFromAnotherThreadZeroesTheField
     const LabVec_um start = settings.simulation.imageToLab().toLab(PixelVec{
         (settings.simulation.width_px - 1) / 2.0, (settings.simulation.height_px - 1) / 2.0});
     ClosedLoop loop(std::move(devices.value()), settings);
-    loop.post(SelectRobotAt{image_to_lab.toPixels(start), 30.0});
-    loop.post(SetTarget{start + LabVec_um{60.0, 0.0}});
-    loop.post(Arm{});
+    ASSERT_TRUE(loop.post(SelectRobotAt{image_to_lab.toPixels(start), 30.0}).ok());
+    ASSERT_TRUE(loop.post(SetTarget{start + LabVec_um{60.0, 0.0}}).ok());
+    ASSERT_TRUE(loop.post(Arm{}).ok());
     loop.start();
     const SteadyTime give_up = SteadyClock::now() + std::chrono::seconds(20);
     while (SteadyClock::now() < give_up) {
@@ -233,7 +233,8 @@ class HangingSource final : public camera::FrameSource {
 // Stands for a real amplifier: the frame watchdog is on.
 class CountingCoils final : public coils::CoilDriver {
   public:
-    Result<void> arm() override { return {}; }
+    void requestArm() override {}
+    coils::ArmProgress armProgress() const override { return coils::ArmProgress::armed(); }
     Result<void> apply(const CoilCurrents_A&) override { return {}; }
     void safeStop() noexcept override { ++safe_stops; }
     coils::CoilStatus status() const override {
@@ -282,6 +283,21 @@ TEST(ClosedLoopWithAHangingSource, TheWatchdogStopsTheCoilsAndStopReturnsAnyway)
     gate->cv.notify_all();
     EXPECT_TRUE(
         gate->cv.wait_for(lock, std::chrono::seconds(10), [&] { return gate->source_destroyed; }));
+}
+
+// Commands reach the loop through a bounded queue (issue 14.5): nobody drains a loop that has
+// not started, so the 65th command is refused at once, with the reason, instead of blocking.
+TEST(ClosedLoopCommands, AFullQueueRefusesTheCommandAtOnce) {
+    const PipelineSettings settings = quietWorld(4);
+    Result<Devices> devices = openDevices(settings);
+    ASSERT_TRUE(devices.ok()) << devices.error().message;
+    ClosedLoop loop(std::move(devices.value()), settings);
+    for (int i = 0; i < 64; ++i)
+        ASSERT_TRUE(loop.post(ClearGoal{}).ok()) << "command " << i + 1;
+    const Result<void> refused = loop.post(Arm{});
+    ASSERT_FALSE(refused.ok());
+    EXPECT_NE(refused.error().message.find("the loop's command queue is full"), std::string::npos)
+        << refused.error().message;
 }
 
 }  // namespace

@@ -120,9 +120,9 @@ TEST(EventLog, TheThreadedLoopLogsAnEmergencyStopFromAnotherThread) {
     const std::shared_ptr<DeviceEventLog> log = devices->events;
     ClosedLoop loop(std::move(devices.value()), settings);
     EXPECT_EQ(loop.events(), log);
-    loop.post(SelectRobotAt{PixelVec{639.5, 511.5}});
-    loop.post(SetTarget{LabVec_um{260.7, 335.6}});
-    loop.post(Arm{});
+    ASSERT_TRUE(loop.post(SelectRobotAt{PixelVec{639.5, 511.5}}).ok());
+    ASSERT_TRUE(loop.post(SetTarget{LabVec_um{260.7, 335.6}}).ok());
+    ASSERT_TRUE(loop.post(Arm{}).ok());
     loop.start();
     const auto waitFor = [&](auto condition) {
         const SteadyTime give_up = SteadyClock::now() + 20s;

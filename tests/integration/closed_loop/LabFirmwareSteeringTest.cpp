@@ -170,11 +170,12 @@ class TeeCoils final : public coils::CoilDriver {
     TeeCoils(std::unique_ptr<coils::CoilDriver> wire, std::unique_ptr<coils::CoilDriver> world)
         : wire_(std::move(wire)), world_(std::move(world)) {}
     ~TeeCoils() override { safeStop(); }
-    Result<void> arm() override {
-        if (Result<void> r = wire_->arm(); !r)
-            return r;
-        return world_->arm();
+    // The wire's answer decides; the world's coils (simulated) arm at once with the request.
+    void requestArm() override {
+        wire_->requestArm();
+        world_->requestArm();
     }
+    coils::ArmProgress armProgress() const override { return wire_->armProgress(); }
     Result<void> apply(const CoilCurrents_A& c) override {
         if (Result<void> r = wire_->apply(c); !r)
             return r;

@@ -4,6 +4,7 @@ microsteer_add_gtest(microsteer_pipeline_tests
     FrameRateMeterTest.cpp
     LatencyWindowTest.cpp
     LatestFrameSlotTest.cpp
+    SpscRingTest.cpp
     LoopCoreSafetyTest.cpp
     LoopCoreSearchRegionTest.cpp
     PacedFrameSourceTest.cpp
@@ -28,4 +29,5 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   # inlines it and reports a mismatch that does not exist.
   target_compile_options(microsteer_pipeline_alloc_tests PRIVATE -Wno-mismatched-new-delete)
 endif()
-target_include_directories(microsteer_pipeline_alloc_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_include_directories(microsteer_pipeline_alloc_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests
+  ${PROJECT_SOURCE_DIR}/src/pipeline)

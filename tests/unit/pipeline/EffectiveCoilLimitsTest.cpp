@@ -15,7 +15,8 @@ namespace {
 class AcceptingCoils final : public coils::CoilDriver {
   public:
     explicit AcceptingCoils(coils::AcceptedCurrents accepted) : accepted_(accepted) {}
-    Result<void> arm() override { return {}; }
+    void requestArm() override {}
+    coils::ArmProgress armProgress() const override { return coils::ArmProgress::armed(); }
     Result<void> apply(const CoilCurrents_A&) override { return {}; }
     void safeStop() noexcept override {}
     coils::CoilStatus status() const override { return {}; }

@@ -19,9 +19,9 @@ namespace {
 // A coil driver that records what it is told (the loop's view of real coils).
 class RecordingCoils final : public coils::CoilDriver {
   public:
-    Result<void> arm() override {
-        armed = true;
-        return {};
+    void requestArm() override { armed = true; }
+    coils::ArmProgress armProgress() const override {
+        return armed ? coils::ArmProgress::armed() : coils::ArmProgress{};
     }
     Result<void> apply(const CoilCurrents_A& c) override {
         if (!armed)

@@ -21,12 +21,25 @@ namespace {
 // A coil driver that records what it is told.
 class RecordingCoils final : public coils::CoilDriver {
   public:
-    Result<void> arm() override {
-        if (refuse_arm)
-            return makeError(ErrorCategory::Fatal, "refused");
+    void requestArm() override {
+        if (refuse_arm) {
+            progress = coils::ArmProgress::failed(makeError(ErrorCategory::Fatal, "refused"));
+            return;
+        }
+        if (answer_later) {
+            progress = coils::ArmProgress::pending();
+            return;
+        }
         armed = true;
         ++arms;
-        return {};
+        progress = coils::ArmProgress::armed();
+    }
+    coils::ArmProgress armProgress() const override { return progress; }
+    // The amplifier's answer to a pending request, when the test says it came.
+    void confirmArm() {
+        armed = true;
+        ++arms;
+        progress = coils::ArmProgress::armed();
     }
     Result<void> apply(const CoilCurrents_A& c) override {
         if (!armed)
@@ -39,6 +52,7 @@ class RecordingCoils final : public coils::CoilDriver {
     void safeStop() noexcept override {
         armed = false;
         ++safe_stops;
+        progress = {};  // a pending request is cancelled
     }
     coils::CoilStatus status() const override {
         coils::CoilStatus s;
@@ -52,6 +66,8 @@ class RecordingCoils final : public coils::CoilDriver {
 
     bool armed{false};
     bool refuse_arm{false};
+    bool answer_later{false};  // requestArm() stays pending until confirmArm()
+    coils::ArmProgress progress;
     bool fail_apply{false};
     std::uint32_t fault_flags{0};
     int arms{0};
@@ -323,6 +339,77 @@ TEST_F(LoopCoreSafety, AFailureOnTheLoopThreadZeroesTheCoilsAndIsLatched) {
     ASSERT_TRUE(core->fault());
     EXPECT_EQ(core->fault()->reason, FieldOffReason::LoopFailed);
     EXPECT_NE(core->fault()->message.find("bad_alloc"), std::string::npos);
+}
+
+// Arming is a request whose answer the loop observes (issue 14.5): until the coils confirm,
+// frames go on being tracked and controlled with the field off, and nothing is applied.
+TEST_F(LoopCoreSafety, UntilTheCoilsConfirmArmingFramesGoOnWithTheFieldOff) {
+    coils.answer_later = true;
+    selectTargetAndArm();
+    EXPECT_TRUE(core->arming());
+    EXPECT_NE(core->message().find("arming: waiting for the coils to confirm"), std::string::npos)
+        << core->message();
+    for (int i = 0; i < 10; ++i) {
+        const TelemetrySample& t = step(nextFrame());
+        EXPECT_EQ(t.field_off_reason, FieldOffReason::Arming);
+        EXPECT_FALSE(t.field_on);
+        EXPECT_FALSE(t.armed);
+        EXPECT_EQ(t.track_state, RobotTrackState::Tracking);
+    }
+    EXPECT_TRUE(coils.applied.empty());
+    coils.confirmArm();
+    for (int i = 0; i < 10; ++i)
+        step(nextFrame());
+    EXPECT_FALSE(core->arming());
+    EXPECT_TRUE(core->armed());
+    EXPECT_TRUE(core->telemetry().field_on) << toString(core->telemetry().field_off_reason);
+    EXPECT_EQ(core->message(), "");
+    EXPECT_GT(magnitude(coils.applied.back()), 0.1);
+}
+
+TEST_F(LoopCoreSafety, ADisarmAnEmergencyStopOrAStallWhileArmingCancelsTheRequest) {
+    coils.answer_later = true;
+    selectTargetAndArm();
+    step(nextFrame(), {Disarm{}});
+    EXPECT_FALSE(core->arming());
+    EXPECT_EQ(coils.progress.state, coils::ArmState::None);  // the stop cancelled it
+    coils.confirmArm();  // an answer after the stop arms nothing: the loop no longer asks
+    for (int i = 0; i < 5; ++i)
+        EXPECT_EQ(step(nextFrame()).field_off_reason, FieldOffReason::NotArmed);
+    EXPECT_FALSE(core->armed());
+    EXPECT_TRUE(coils.applied.empty());
+
+    coils.safeStop();
+    step(nextFrame(), {Arm{}});
+    ASSERT_TRUE(core->arming());
+    core->emergencyStop();
+    EXPECT_FALSE(core->arming());
+    EXPECT_EQ(step(nextFrame()).field_off_reason, FieldOffReason::EmergencyStop);
+
+    step(nextFrame(), {Arm{}});
+    ASSERT_TRUE(core->arming());
+    const int stops = coils.safe_stops;
+    EXPECT_TRUE(core->waitingForFrame(SteadyClock::now() + std::chrono::seconds(1)));
+    EXPECT_GT(coils.safe_stops, stops);
+    EXPECT_FALSE(core->arming());
+    ASSERT_TRUE(core->fault());
+    EXPECT_EQ(core->fault()->reason, FieldOffReason::CameraStalled);
+    EXPECT_TRUE(coils.applied.empty());
+}
+
+TEST_F(LoopCoreSafety, ArmingThatFailsLaterIsReportedAsARefusedArm) {
+    coils.answer_later = true;
+    selectTargetAndArm();
+    step(nextFrame());
+    coils.progress = coils::ArmProgress::failed(
+        makeError(ErrorCategory::Timeout, "the amplifier did not acknowledge ARM within 3000 ms"));
+    const TelemetrySample& t = step(nextFrame());
+    EXPECT_FALSE(core->arming());
+    EXPECT_FALSE(t.armed);
+    EXPECT_EQ(t.field_off_reason, FieldOffReason::NotArmed);
+    EXPECT_EQ(core->message(),
+              "cannot arm the coils: the amplifier did not acknowledge ARM within 3000 ms");
+    EXPECT_TRUE(coils.applied.empty());
 }
 
 TEST(FrameWatchdog, AllowsFiveFrameIntervalsButNeverLessThan200ms) {

@@ -7,6 +7,8 @@
 
 #include "support/CountingOperatorNew.h"
 
+#include "CommandInbox.h"
+
 #include <chrono>
 #include <optional>
 
@@ -74,6 +76,36 @@ TEST(LoopNoAllocation, TheCounterSeesTheLoopsFirstFrames) {
     PipelineSettings settings;
     const FrameCounts c = countDuringSession(settings, 3, 0);
     EXPECT_GT(c.allocations, 0);
+}
+
+// The command path (issue 14.5): taking commands out of the inbox allocates nothing on the
+// loop's side (the producer's push may), and neither does handling an Arm of coils that arm at
+// once, a Disarm or a cleared goal.
+TEST(LoopNoAllocation, TakingCommandsFromTheInboxAllocatesNothingOnTheLoopSide) {
+    PipelineSettings settings;
+    settings.simulation.seed = 11;
+    sim::SimulatedRig rig = sim::makeSimulatedRig(settings.simulation);
+    LoopCore core(*rig.coils, makeFieldCommander(settings.coils, *rig.coils).value(),
+                  settings.simulation.imageToLab(), settings, FrameWatchdog::disabled());
+    const camera::FramePtr frame = rig.camera->grab(std::chrono::milliseconds(1000)).value();
+    core.handle(Arm{}, *frame);
+    core.steer(*frame, SteadyClock::now());
+    core.handle(Disarm{}, *frame);
+    CommandInbox inbox;
+    long allocations = 0;
+    std::size_t taken = 0;
+    for (int round = 0; round < 50; ++round) {
+        for (const LoopCommand& c : {LoopCommand{Arm{}}, LoopCommand{ClearGoal{}},
+                                     LoopCommand{Disarm{}}, LoopCommand{Arm{}}}) {
+            ASSERT_TRUE(inbox.post(LoopCommand{c}).ok());
+        }
+        const long before = test::allocationsSoFar();
+        taken += inbox.drain([&](const LoopCommand& c) { core.handle(c, *frame); });
+        allocations += test::allocationsSoFar() - before;
+    }
+    EXPECT_EQ(taken, 200u);
+    EXPECT_EQ(allocations, 0);
+    EXPECT_TRUE(core.armed());  // the commands really ran: the last one armed
 }
 
 }  // namespace

@@ -43,6 +43,11 @@ struct AmplifierConfig {
     std::chrono::microseconds status_period{std::chrono::milliseconds(20)};
     // v1 only: the SerialTransfer firmware has no watchdog, and neither does its emulation.
     std::chrono::microseconds watchdog{std::chrono::milliseconds(200)};
+    // v1 only: a slow amplifier (one that checks its bridges before it arms). An ARM is acted
+    // on and acknowledged only this long after the first one arrived (the host's resends keep
+    // the deadline and only renew the sequence it acknowledges); meanwhile it stays disarmed
+    // and answers everything else, and a DISARM cancels the ARM. Zero: at once.
+    std::chrono::microseconds arm_reply_delay{0};
     double noise_sigma_A{0.002};
     std::uint64_t seed{1};
     double ambient_C{25.0};

@@ -86,6 +86,10 @@ class AmplifierCore {
     };
 
     void handleSerialTransfer(const coils::serialtransfer::Packet& packet, Micros now);
+    // AmplifierConfig::arm_reply_delay: true when `frame` is an ARM held back (or a DISARM
+    // cancelled one, which then goes on to the peer); releaseHeldArm() hands it over when due.
+    bool holdArm(const portable::V1Frame& frame);
+    void releaseHeldArm(Micros now);
     void runLabFirmware(Micros now);
     void log(Micros at, AmplifierEventKind kind, std::string text);
     bool dropThisOne();
@@ -100,6 +104,8 @@ class AmplifierCore {
     coils::serialtransfer::Decoder st_decoder_;
     std::optional<LabFirmware> lab_firmware_;
     std::optional<Micros> last_status_sent_;
+    std::optional<portable::V1Frame> held_arm_;  // the newest ARM held back, and when it is due
+    Micros held_arm_due_{0};
     std::vector<std::uint8_t> output_;
     std::vector<AmplifierEvent> events_;
     std::mt19937_64 rng_;

@@ -13,7 +13,8 @@
 //  - no reply for reply_timeout, a NACK of a command, an amplifier fault, or measured currents
 //    that disagree with the command -> zeros + DISARM on the wire and a latched fault;
 //  - transport failure -> Disconnected, armed false, fault LinkLost;
-//  - re-arming is only ever an explicit arm();
+//  - re-arming is only ever an explicit requestArm(); the I/O thread does the ARM handshake,
+//    so the caller never waits for it (armProgress() says how it stands);
 //  - safeStop() (any thread, noexcept) and the destructor send zeros and DISARM; for the
 //    SerialTransfer firmware, which has no watchdog, zeros are also repeated while disarmed.
 
@@ -72,7 +73,10 @@ struct AmplifierDriverOptions {
                                 CurrentLimits::kMaxAbsCap_A, CurrentLimits::kMaxAbsCap_A,
                                 CurrentLimits::kMaxAbsCap_A, CurrentLimits::kMaxAbsCap_A};
     std::chrono::milliseconds handshake_timeout{2000};
-    std::chrono::milliseconds arm_timeout{1000};
+    // How long the amplifier may take to acknowledge ARM (resent every 150 ms meanwhile).
+    // Nobody waits for it (the loop goes on with the field off), so it can be generous: an
+    // amplifier that checks its bridges before it arms may take a second.
+    std::chrono::milliseconds arm_timeout{3000};
     std::chrono::milliseconds write_timeout{100};
     // Open/shorted coil: |measured - commanded| > abs + rel*|commanded| on `consecutive`
     // statuses in a row, once the command has been steady for `settle` (slew, filtering).
@@ -93,7 +97,10 @@ class AmplifierDriver final : public CoilDriver {
                     AmplifierDriverOptions options, std::string description);
     ~AmplifierDriver() override;
 
-    Result<void> arm() override;
+    // Refused at once (armProgress() Failed) when not connected; otherwise the I/O thread
+    // sends ARM and waits for its ACK. A safeStop() before the ACK cancels it.
+    void requestArm() override;
+    ArmProgress armProgress() const override;
     Result<void> apply(const CoilCurrents_A& currents_A) override;
     // Protocol v1 with an amplifier of version 1.1 or later (HELLO): SET_WAVEFORM, sent only
     // when the waveform differs from the one playing (a refresh only keeps it alive, as
@@ -159,6 +166,10 @@ class AmplifierDriver final : public CoilDriver {
     std::uint64_t arm_requested_{0};
     std::uint64_t arm_done_{0};
     Result<void> arm_result_{};
+    // stop_generation_ when the newest request was made: a stop since cancels it, also before
+    // the I/O thread has picked it up.
+    std::uint64_t arm_stop_generation_{0};
+    std::optional<Error> arm_refused_;  // the newest request, refused before it went out
     std::uint64_t query_requested_{0};
     std::uint64_t query_done_{0};
     Result<void> query_result_{};

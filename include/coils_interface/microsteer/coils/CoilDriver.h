@@ -5,12 +5,18 @@
 //
 // Safety contract: every implementation starts disarmed with zero current, refuses apply()
 // while disarmed, and calls safeStop() from its destructor.
+//
+// Arming is asynchronous: requestArm() returns at once and armProgress() says, without
+// waiting, whether the device has confirmed it; the loop thread never waits for a device.
 
 #include <array>
+#include <chrono>
 #include <cstdint>
 #include <limits>
 #include <string>
+#include <thread>
 
+#include "microsteer/coils/ArmProgress.h"
 #include "microsteer/core/CoilWaveform.h"
 #include "microsteer/core/Coils.h"
 #include "microsteer/core/CurrentEncoding.h"
@@ -60,7 +66,16 @@ class CoilDriver {
     CoilDriver& operator=(const CoilDriver&) = delete;
 
     // Arming is always an explicit action; after a fault it is the only way back.
-    virtual Result<void> arm() = 0;
+    // Asks for it and returns at once (never waits for the device); a device that arms at once
+    // is armed on return. A request replaces an earlier one still pending. safeStop() cancels a
+    // pending request: a confirmation that arrives after the stop does not arm.
+    virtual void requestArm() = 0;
+    // The newest request's progress; never blocks (a lock held for a copy at most). Armed only
+    // while nothing has stopped the coils since the confirmation.
+    virtual ArmProgress armProgress() const = 0;
+    // requestArm(), then waits for the answer: for callers that may wait (tests, tools), never
+    // the loop thread. A device that has not answered within `timeout` is stopped (safeStop).
+    Result<void> arm(std::chrono::milliseconds timeout = std::chrono::milliseconds(5000));
     // Sends six currents. Refused (InvalidArgument) while disarmed; the values must already be
     // within limits (the coil layer's limiter guarantees it; drivers check again).
     virtual Result<void> apply(const CoilCurrents_A& currents_A) = 0;
@@ -91,6 +106,26 @@ class CoilDriver {
   protected:
     CoilDriver() = default;
 };
+
+inline Result<void> CoilDriver::arm(std::chrono::milliseconds timeout) {
+    requestArm();
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    for (ArmProgress p = armProgress();; p = armProgress()) {
+        if (p.state == ArmState::Armed)
+            return {};
+        if (p.state == ArmState::Failed)
+            return p.failure;
+        if (p.state == ArmState::None || std::chrono::steady_clock::now() >= deadline) {
+            safeStop();
+            return makeError(ErrorCategory::Timeout,
+                             p.state == ArmState::None
+                                 ? "arming cancelled: the coils were stopped meanwhile"
+                                 : "the coils did not answer the arm request within " +
+                                       std::to_string(timeout.count()) + " ms");
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+}
 
 inline Result<void> CoilDriver::applyWaveform(const CoilWaveform_A&) {
     return makeError(ErrorCategory::InvalidArgument,

@@ -27,6 +27,7 @@ enum class FieldOffReason : std::uint8_t {
     LoopFailed,       // something on the loop thread failed; the coils were zeroed first
     WrongHandedness,  // the robot turns against the field: run calibrate-frame, arm again
     ScriptEnded,      // scripted mode: the script reached its `end` action
+    Arming,           // an Arm was requested; zeros until the coils confirm it
 };
 
 // The selected robot's tracking state in this frame.

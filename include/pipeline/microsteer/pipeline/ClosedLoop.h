@@ -32,8 +32,10 @@ class ClosedLoop {
     void stop();
     bool running() const;
 
-    // Thread-safe; never blocks on the loop.
-    void post(LoopCommand command);
+    // Any thread; never blocks on the loop, and the loop never waits for it: a bounded
+    // lock-free queue the loop drains once a frame (producers serialise among themselves for
+    // one push). A full queue refuses the command (Transient, the message says why).
+    Result<void> post(LoopCommand command);
     // Coils to zero and disarm at once, from the calling thread; the loop stays disarmed
     // until an explicit Arm. noexcept: callable from any failure path.
     void emergencyStop() noexcept;

@@ -63,6 +63,7 @@ class LockstepRunner {
     Result<camera::FramePtr> waitForFrame(std::chrono::milliseconds timeout,
                                           const Interrupted& interrupted);
     void process(SteadyTime available_at);
+    void awaitArming();
     // The source failed or ended: say so in the event log, under the source's label.
     void logSourceEnd(const Error& error);
 

@@ -1,7 +1,8 @@
 #pragma once
-// Commands from the GUI or the CLI to the loop. Posted from any thread; the loop drains them
-// once per frame before it tracks (ClosedLoop::post). Emergency stop is not a command: it
-// acts at once, from the calling thread (ClosedLoop::emergencyStop).
+// Commands from the GUI or the CLI to the loop. Posted from any thread into a bounded
+// lock-free queue that the loop drains once per frame before it tracks (ClosedLoop::post;
+// a full queue refuses the command). Emergency stop is not a command: it acts at once, from
+// the calling thread (ClosedLoop::emergencyStop).
 
 #include <limits>
 #include <memory>
@@ -10,9 +11,9 @@
 
 #include "microsteer/control/ControllerSettings.h"
 #include "microsteer/core/Vec2.h"
-#include "microsteer/pipeline/FrameCalibration.h"
 #include "microsteer/pipeline/FieldModeSettings.h"
 #include "microsteer/pipeline/FieldScript.h"
+#include "microsteer/pipeline/FrameCalibration.h"
 #include "microsteer/pipeline/PipelineSettings.h"
 #include "microsteer/vision/DetectorSettings.h"
 
@@ -32,7 +33,8 @@ struct SetPath {
     std::vector<LabVec_um> path_um;
 };
 struct ClearGoal {};
-// Arming is always explicit; after a fault it is the only way back.
+// Arming is always explicit; after a fault it is the only way back. The loop asks the coils
+// and steers on with the field off ("arming…") until they confirm (LoopCore::watchArming).
 struct Arm {};
 struct Disarm {};
 struct UpdateControllerSettings {

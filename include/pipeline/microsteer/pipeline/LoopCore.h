@@ -75,6 +75,14 @@ class LoopCore {
     std::span<const vision::Detection> detections() const { return detections_; }
     const std::string& message() const { return message_; }
     bool armed() const { return armed_; }
+    // An Arm was requested and the coils have not answered yet: the field stays off.
+    bool arming() const { return arming_; }
+    // Looks at the coils' answer to the pending Arm (steer() does it first thing each frame);
+    // armed, or the failure reported, once they have answered.
+    void watchArming();
+    // Gives up on a pending Arm that the coils do not answer: coils stopped, `why` reported
+    // as a failure to arm (the lockstep runner's bound on its wait).
+    void abandonArming(std::string_view why);
     // The fault that keeps the field off until the next Arm; unset when there is none.
     const std::optional<LoopFault>& fault() const { return fault_; }
     const FrameWatchdog& frameWatchdog() const { return frame_watchdog_; }
@@ -108,6 +116,11 @@ class LoopCore {
     void selectFrom(std::span<const vision::Detection> candidates, PixelVec point_px,
                     double radius_px);
     void ensureDetections(const camera::Frame& frame);
+    void requestArming();
+    void becomeArmed();
+    void armingFailed(const std::string& why);
+    // The coils to zero and disarmed; a pending arm request is cancelled with them.
+    void stopCoils() noexcept;
     void commandZero();
     // Step 4 of steer(): the field on the coils (a waveform the device renders when
     // `rotating` and it can, else the sampled field); returns None or CoilFault.
@@ -169,6 +182,7 @@ class LoopCore {
     std::size_t trail_capacity_{0};
 
     bool armed_{false};
+    bool arming_{false};  // an arm request is out and unanswered
     // Why the coils are disarmed; shown until the next explicit Arm.
     FieldOffReason disarmed_because_{FieldOffReason::NotArmed};
     bool has_goal_{false};

@@ -23,7 +23,8 @@ class SimulatedCoils final : public coils::CoilDriver {
     SimulatedCoils(std::shared_ptr<World> world, const SimulationSettings& settings);
     ~SimulatedCoils() override;
 
-    Result<void> arm() override;
+    void requestArm() override;
+    coils::ArmProgress armProgress() const override;
     Result<void> apply(const CoilCurrents_A& currents_A) override;
     void safeStop() noexcept override;
     coils::CoilStatus status() const override;
