@@ -72,6 +72,8 @@ struct Options {
         "  [--disconnect-after S] close the pseudo-terminal after S seconds and exit\n"
         "  [--fault-clock start|arm] the S above count from the start (default) or\n"
         "                        from the host's first ARM\n"
+        "  [--arm-delay S]       v1: act on (and acknowledge) an ARM only S seconds after it\n"
+        "                        came; disarmed and answering everything else meanwhile\n"
         "  [--amplifier-version 1.0|1.1] v1: 1.0 is an old amplifier without\n"
         "                        SET_WAVEFORM (NACK unknown type); 1.1 (default) renders it\n"
         "  [--waveform-unknown yes] NACK SET_WAVEFORM as unknown type though HELLO says\n"
@@ -103,6 +105,10 @@ std::int32_t integer32(const char* flag, const char* text) {
         std::exit(2);
     }
     return static_cast<std::int32_t>(v);
+}
+
+Micros micros(double s) {
+    return Micros(static_cast<std::int64_t>(s * 1e6));
 }
 
 Options parse(int argc, char** argv) {
@@ -173,6 +179,8 @@ Options parse(int argc, char** argv) {
             if (!(ms >= 1.0))
                 usage("--log-coils-ms is at least 1");
             o.config.coil_log_period = Micros(static_cast<std::int64_t>(ms * 1000.0));
+        } else if (a == "--arm-delay") {
+            o.config.arm_reply_delay = micros(number("--arm-delay", v));
         } else if (a == "--fault-clock") {
             if (std::string_view(v) != "start" && std::string_view(v) != "arm")
                 usage("--fault-clock is start or arm");
@@ -182,10 +190,6 @@ Options parse(int argc, char** argv) {
         }
     }
     return o;
-}
-
-Micros micros(double s) {
-    return Micros(static_cast<std::int64_t>(s * 1e6));
 }
 
 void logLine(Micros at, const std::string& text) {

@@ -86,6 +86,10 @@ class AmplifierCore {
     };
 
     void handleSerialTransfer(const coils::serialtransfer::Packet& packet, Micros now);
+    // AmplifierConfig::arm_reply_delay: true when `frame` is an ARM held back (or a DISARM
+    // cancelled one, which then goes on to the peer); releaseHeldArm() hands it over when due.
+    bool holdArm(const portable::V1Frame& frame);
+    void releaseHeldArm(Micros now);
     void runLabFirmware(Micros now);
     void monitorSlots(const coils::serialtransfer::Packet& packet, Micros now);
     void monitorCoilOutputs(Micros now);
@@ -104,6 +108,8 @@ class AmplifierCore {
     std::optional<Micros> last_status_sent_;
     std::vector<std::uint8_t> last_slots_;  // config_.log_slot_changes
     std::optional<Micros> last_coil_log_;   // config_.coil_log_period
+    std::optional<portable::V1Frame> held_arm_;  // the newest ARM held back, and when it is due
+    Micros held_arm_due_{0};
     std::vector<std::uint8_t> output_;
     std::vector<AmplifierEvent> events_;
     std::mt19937_64 rng_;
