@@ -1,6 +1,7 @@
 # control: Algorithms 1 and 2, the adaptive controller, path planning. Pure functions of state: core + Eigen only.
 add_library(microsteer_control STATIC
   AdaptiveController.cpp
+  AxialIdentification.cpp
   ControllerSettings.cpp
   GoalCheck.cpp
   HandednessCheck.cpp

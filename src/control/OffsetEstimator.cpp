@@ -22,6 +22,14 @@ void OffsetEstimator::reset() {
     consecutive_outliers_ = 0;
 }
 
+void OffsetEstimator::forgetSamples() {
+    samples_.clear();
+    has_estimate_ = false;
+    estimate_rad_ = 0.0;
+    confidence_ = 0.0;
+    consecutive_outliers_ = 0;
+}
+
 void OffsetEstimator::setSettings(const OffsetEstimatorSettings& s) {
     // Capacity is fixed at construction: the buffers never reallocate.
     const std::size_t capacity = s_.capacity;

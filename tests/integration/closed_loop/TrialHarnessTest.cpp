@@ -53,6 +53,25 @@ TEST(TrialHarness, AdaptiveReachesTargetsWithAnInducedMoment) {
     }
 }
 
+TEST(TrialHarness, AdaptiveFollowsAnSCurveWithAnInducedMoment) {
+    // Seeds whose robots, before the axial identification, left the start the wrong way and
+    // turned back late (path RMS 9.6 and 16.3 um) or missed by 4.0 um: the offset estimate ran
+    // away while the field led the turning robot, and the turn's side flipped on noise with
+    // the path straight behind. docs/control.md, "Induced moments".
+    TrialConfig config;
+    config.task = TrialTask::Path;
+    config.mode = control::ControllerMode::Adaptive;
+    config.magnetic_model = sim::MagneticModelKind::Induced;
+    std::vector<double> latencies;
+    for (const std::uint64_t seed : {4u, 6u, 9u}) {
+        config.seed = seed;
+        const TrialResult r = runTrial(config, 0, latencies);
+        EXPECT_TRUE(r.success) << "seed " << seed << ": " << r.failure;
+        EXPECT_GT(r.path_samples, 0);
+        EXPECT_LE(r.path_rms_um, 4.0) << "seed " << seed;
+    }
+}
+
 // The realistic picture (docs/simulation.md): the tracker still follows the robot and the
 // adaptive controller still arrives. The 100-trial figures are in docs/performance.md.
 TEST(TrialHarness, AdaptiveReachesTargetsInTheRealisticWorld) {

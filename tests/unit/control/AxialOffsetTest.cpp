@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "microsteer/control/AdaptiveController.h"
+#include "microsteer/control/AxialIdentification.h"
 #include "microsteer/control/OffsetEstimator.h"
 #include "microsteer/core/Angles.h"
 
@@ -55,30 +56,76 @@ TEST(AxialOffset, TheOtherEndIsNoOutlierButAQuarterTurnIs) {
     EXPECT_FALSE(e.addSample(t, t + 0.3, LabVec_um::fromAngle(degToRad(-30.0 + 90.0), 8.0), 10.0));
 }
 
-// A robot that has swum along +x under a field along +x (offset 0) is asked to reach a point
-// straight behind it.
-Vec2 fieldForAPointBehind(bool axial) {
+// A robot with offset 0 that turns to the field at once is steered along +x for 4 s (long
+// enough for the axial controller to identify its offset in steps), then asked to reach a
+// point behind it. Returns the field and the measured heading then.
+struct FieldAndHeading {
+    Vec2 field;
+    double heading_rad;
+};
+FieldAndHeading fieldForAPointBehind(bool axial) {
     ControllerSettings s;
     s.axial_offset = axial;
     AdaptiveController c(s);
     const double dt = 1.0 / 30.0;
-    for (int i = 0; i < 60; ++i) {
+    LabVec_um p{};
+    for (int i = 0; i < 120; ++i) {
         const double t = i * dt;
-        c.observe(t, LabVec_um{8.0 * t, 0.0});
-        c.noteField(t, Vec2{1.0, 0.0}, true);
+        c.observe(t, p);
+        const Vec2 field = c.fieldDirectionToward(p + LabVec_um{1000.0, 0.0});
+        c.noteField(t, field, true);
+        p += LabVec_um{field.x, field.y} * (8.0 * dt);
     }
     EXPECT_TRUE(c.offset().hasEstimate());
-    EXPECT_NEAR(c.offset().estimate_rad(), 0.0, 1e-6);
-    return c.fieldDirectionToward(LabVec_um{-50.0, -1.0});
+    EXPECT_NEAR(radToDeg(c.offset().estimate_rad()), 0.0, 0.5);
+    c.observe(120 * dt, p);
+    const double heading = c.velocity().velocity_um_s.angle_rad();
+    return {c.fieldDirectionToward(p + LabVec_um{-50.0, -10.0}), heading};
 }
 
 TEST(AxialOffset, TheControllerAsksForAtMostTheMaximumTurnPerFrame) {
-    // Aimed straight back, an induced moment would find the field's other end as near as
-    // this one and might keep going: the axial controller turns it 45 deg at a time.
-    const Vec2 axial = fieldForAPointBehind(true);
-    EXPECT_NEAR(radToDeg(axial.angle_rad()), -45.0, 1e-6);
-    const Vec2 vector = fieldForAPointBehind(false);
-    EXPECT_GT(std::abs(radToDeg(vector.angle_rad())), 178.0);
+    // Aimed back, an induced moment would find the field's other end nearer than this one and
+    // would keep going: the axial controller turns it 45 deg at a time.
+    const FieldAndHeading axial = fieldForAPointBehind(true);
+    EXPECT_NEAR(radToDeg(wrapAngle_rad(axial.field.angle_rad() - axial.heading_rad)), -45.0, 0.5);
+    const FieldAndHeading vector = fieldForAPointBehind(false);
+    EXPECT_NEAR(std::abs(radToDeg(vector.field.angle_rad())), 180.0 - radToDeg(std::atan(0.2)),
+                2.0);
+}
+
+TEST(AxialIdentification, StepsAreAtLeastTheProbeAndAtMostTheTurnLimitAndKeepTheirSide) {
+    AxialIdentification id({degToRad(25.0), degToRad(45.0), degToRad(20.0), 0.2});
+    id.hold({1.0, 0.0}, 0.0);
+    EXPECT_FALSE(id.judges(0.1));  // before the settle time
+    EXPECT_TRUE(id.judges(0.2));
+    EXPECT_EQ(id.judge(0.0), ProbeVerdict::First);
+    EXPECT_TRUE(id.readyToStep());
+    EXPECT_FALSE(id.judges(0.5));  // one judged sample per step
+    const auto deg = [](Vec2 v) { return radToDeg(v.angle_rad()); };
+    EXPECT_NEAR(deg(id.step(Vec2::fromAngle(degToRad(5.0)), 1.0)), 25.0, 1e-9);
+    EXPECT_NEAR(deg(id.step(Vec2::fromAngle(degToRad(-170.0)), 2.0)), 70.0, 1e-9);
+    // 180 deg away is ambiguous: the side already chosen is kept.
+    EXPECT_NEAR(deg(id.step(Vec2::fromAngle(degToRad(70.0 - 179.0)), 3.0)), 115.0, 1e-9);
+    EXPECT_NEAR(deg(id.step(Vec2::fromAngle(degToRad(115.0 + 179.0)), 4.0)), 160.0, 1e-9);
+}
+
+TEST(AxialIdentification, OnlySamplesThatAgreeAcrossAStepIdentifyTheOffset) {
+    const double alpha = degToRad(30.0);
+    AxialIdentification id({degToRad(25.0), degToRad(45.0), degToRad(20.0), 0.2});
+    id.hold({1.0, 0.0}, 0.0);
+    // A robot near the quarter turn barely turns: its first sample is off by ~90 deg.
+    EXPECT_EQ(id.judge(alpha + degToRad(85.0)), ProbeVerdict::First);
+    id.step(Vec2::fromAngle(degToRad(45.0)), 1.0);
+    // After the step it has turned onto a branch: the sample is the offset (other end).
+    EXPECT_EQ(id.judge(alpha + kPi), ProbeVerdict::Disagrees);
+    EXPECT_FALSE(id.identified());
+    // The same field again is no step: agreement under it proves nothing.
+    id.hold(Vec2::fromAngle(degToRad(45.0)), 2.0);
+    EXPECT_EQ(id.judge(alpha), ProbeVerdict::Agrees);
+    EXPECT_FALSE(id.identified());
+    id.step(Vec2::fromAngle(degToRad(90.0)), 3.0);
+    EXPECT_EQ(id.judge(alpha + degToRad(5.0)), ProbeVerdict::Agrees);
+    EXPECT_TRUE(id.identified());
 }
 
 }  // namespace

@@ -84,6 +84,19 @@ struct ControllerSettings {
     // could flip it the wrong way). docs/control.md, "Induced moments".
     bool axial_offset{false};
     double axial_max_turn_rad{degToRad(45.0)};
+    // Until the axial offset is identified the field moves in held steps of at least
+    // axial_probe_step_rad (and at most axial_max_turn_rad); it is identified when the first
+    // samples after two steps agree within axial_agreement_rad (AxialIdentification.h).
+    // A step's sample is judged from a velocity window starting axial_probe_settle_s after
+    // it (and with a steady heading, as every sample). Longer is less biased but slower: 0.5 s
+    // doubled the path error of the trials that start well (docs/control.md).
+    double axial_probe_step_rad{degToRad(25.0)};
+    double axial_agreement_rad{degToRad(20.0)};
+    double axial_probe_settle_s{0.2};
+    // A turn still limited after this long has not happened (a U-turn takes 1.3 s at 2 mT):
+    // the estimate is wrong by about 45 deg, where the limited field leaves the robot on its
+    // course, and is identified again.
+    double axial_stuck_turn_s{2.0};
 
     // --- goals ---
     // Target reached / node reached when closer than this.

@@ -51,6 +51,9 @@ class OffsetEstimator {
     // The field of the newest noteField() was in fact this one (e.g. after a slew limiter).
     void correctLastField(Vec2 field_direction, bool field_on);
 
+    // Forget the samples (and the estimate) but not the fields: the evidence so far was wrong.
+    void forgetSamples();
+
     // One velocity measurement over [start_time_s, end_time_s]. Returns whether it was used.
     bool addSample(double start_time_s, double end_time_s, LabVec_um velocity_um_s,
                    double heading_snr);
