@@ -57,6 +57,7 @@ void AdaptiveController::setSettings(const ControllerSettings& s) {
 void AdaptiveController::observe(double time_s, LabVec_um position_um, bool learn_offset) {
     positions_.push(time_s, position_um);
     last_time_s_ = time_s;
+    learning_ = learn_offset;
     const int n_max = std::min<int>(s_.adaptive_n_max, static_cast<int>(positions_.capacity()));
     velocity_ = s_.adaptive_n ? positions_.adaptive(s_.target_heading_snr, s_.adaptive_n_min, n_max)
                               : positions_.window(s_.velocity_window_s);
@@ -128,7 +129,7 @@ Vec2 AdaptiveController::fieldDirectionToward(LabVec_um aim_um) {
         return {b.x, b.y};
     }
     const Vec2 b = steadyLaw(d.normalized());
-    if (s_.axial_offset && turn_limited_ &&
+    if (s_.axial_offset && turn_limited_ && learning_ &&
         last_time_s_ - turn_limited_since_s_ > s_.axial_stuck_turn_s) {
         // The robot did not turn: identify again, from the field it swims under now.
         identification_.reset();

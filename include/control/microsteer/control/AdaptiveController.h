@@ -55,6 +55,9 @@ class AdaptiveController {
     bool has_initial_field_{false};
     Vec2 initial_field_{};
     double last_time_s_{0.0};
+    // The last observe() learnt the offset (not while holding, where the robot orbits and
+    // every turn is limited by design).
+    bool learning_{true};
     // axial_offset: the held steps before the offset is identified.
     AxialIdentification identification_;
     // The last field asked for a limited turn (axial), and which way (+1 CCW, -1 CW, 0 none).
