@@ -145,6 +145,8 @@ void printSummary(std::ostream& out, const Totals& totals, const TelemetrySample
             << " frame intervals, ending with the frame of " << std::setprecision(3)
             << totals.session.largest_gap_frame_time_s << " s, steady clock "
             << toSeconds(totals.session.largest_gap_ended_at.time_since_epoch()) << " s)\n";
+        out << "gaps over " << std::setprecision(1) << pipeline::SessionTiming::kLateGapIntervals
+            << " frame intervals: " << totals.session.late_gaps << "\n";
         out << "scheduling: " << totals.scheduling << "\n";
     }
     out << std::setprecision(2);

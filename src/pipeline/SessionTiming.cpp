@@ -34,6 +34,8 @@ void SessionTiming::add(std::uint64_t sequence, double source_time_s, SteadyTime
         const double steps = static_cast<double>(sequence - previous_->sequence);
         const double interval_s = (source_time_s - previous_->source_time_s) / steps;
         const double gap_s = toSeconds(commanded_at - previous_->commanded_at);
+        if (frame_interval_s_ > 0.0 && gap_s > kLateGapIntervals * frame_interval_s_)
+            ++late_gaps_;
         if (frame_interval_s_ > 0.0 && gap_s > largest_gap_s_) {
             largest_gap_s_ = gap_s;
             largest_gap_interval_s_ = frame_interval_s_;
@@ -74,6 +76,7 @@ SessionTimingFigures SessionTiming::figures() const {
         largest_gap_interval_s_ > 0.0 ? largest_gap_s_ / largest_gap_interval_s_ : 0.0;
     f.largest_gap_frame_time_s = largest_gap_frame_time_s_;
     f.largest_gap_ended_at = largest_gap_ended_at_;
+    f.late_gaps = late_gaps_;
     return f;
 }
 

@@ -76,6 +76,24 @@ TEST(SessionTiming, LargestGapIsInWallTimeAndInFrameIntervals) {
     EXPECT_NEAR(f.largest_gap_intervals, 2.0, 1e-9);
 }
 
+TEST(SessionTiming, CountsEveryGapLongerThanOneAndAHalfIntervals) {
+    FakeSession s;
+    for (int i = 0; i < 50; ++i)
+        s.frame(0.1);
+    s.frame(0.1, microseconds(7'400));  // 1.48 intervals: jitter, not late
+    s.frame(0.1, microseconds(2'600));  // the next one catches up
+    s.frame(0.1, microseconds(7'600));  // 1.52 intervals: late
+    s.frame(0.1, milliseconds(10), 2);  // a dropped frame: late
+    for (int i = 0; i < 20; ++i)
+        s.frame(0.1);
+    s.frame(0.1, milliseconds(40));  // a stall of 8 intervals: late, and the largest
+    const SessionTimingFigures f = s.timing.figures();
+    EXPECT_EQ(f.late_gaps, 3u);
+    EXPECT_NEAR(f.largest_gap_ms, 40.0, 1e-9);
+    s.timing.reset();
+    EXPECT_EQ(s.timing.figures().late_gaps, 0u);
+}
+
 TEST(SessionTiming, EmptyAndResetReportZeros) {
     SessionTiming timing;
     EXPECT_EQ(timing.figures().frames, 0u);

@@ -30,6 +30,10 @@ struct SessionTimingFigures {
     // went out (the steady clock: CLOCK_MONOTONIC on Linux, to set beside a system trace).
     double largest_gap_frame_time_s{0.0};
     SteadyTime largest_gap_ended_at{};
+    // How many gaps were longer than SessionTiming::kLateGapIntervals frame intervals: the
+    // ten-minute target (issue 16) is none, and the largest gap alone hides whether a run had
+    // one stall or a hundred.
+    std::uint64_t late_gaps{0};
 };
 
 class SessionTiming {
@@ -37,6 +41,9 @@ class SessionTiming {
     static constexpr double kSmallest_ms = 1e-3;
     static constexpr double kBinsPerDecade = 232.0;  // 10^(1/232) = 1.0100: 1 % wide bins
     static constexpr std::size_t kBins = 1856;       // 8 decades: 1 µs .. 100 s
+    // A gap longer than this many frame intervals counts as late: a frame on time is 1.0, one
+    // missed frame 2.0, so 1.5 separates jitter from a frame the loop could not keep up with.
+    static constexpr double kLateGapIntervals = 1.5;
 
     // One processed frame: its sequence number and timestamp (the source's seconds), when its
     // coil command was handed over, and its latency (frame available -> command).
@@ -69,6 +76,7 @@ class SessionTiming {
     double largest_gap_interval_s_{0.0};  // the frame interval when that gap happened
     double largest_gap_frame_time_s_{0.0};
     SteadyTime largest_gap_ended_at_{};
+    std::uint64_t late_gaps_{0};
 };
 
 }  // namespace microsteer::pipeline
