@@ -119,6 +119,9 @@ void declareTrialsOptions(ArgParser& p) {
         .flag("no-axial-offset",
               "under --magnetic induced, run the adaptive controller as for a dipole (the "
               "offset modulo 360 deg), for comparison")
+        .option("velocity-noise", "independent-steps|covariance",
+                "the adaptive velocity window's noise model (control.velocity_noise_model)",
+                "independent-steps")
         .flag("json", "print the summary as one JSON object instead of the table")
         .flag("verbose",
               "one line per trial on stderr as it ends, after its device events (connect, arm, "
@@ -154,6 +157,14 @@ void readTaskOptions(const ArgParser& p, TrialConfig& config) {
         throw UsageError("trials: --controller must be paper, paper-as-coded or adaptive, got '" +
                          mode + "'");
     config.mode = *parsed;
+    const std::string noise = p.get("velocity-noise");
+    if (noise == "independent-steps")
+        config.velocity_noise_model = control::VelocityNoiseModel::IndependentSteps;
+    else if (noise == "covariance")
+        config.velocity_noise_model = control::VelocityNoiseModel::Covariance;
+    else
+        throw UsageError("trials: --velocity-noise must be independent-steps or covariance, got '" +
+                         noise + "'");
 }
 
 // --mode, --trials and --seed.

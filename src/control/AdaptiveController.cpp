@@ -35,7 +35,9 @@ AdaptiveController::AdaptiveController(const ControllerSettings& s)
     : s_(s)
     , positions_(kPositionCapacity)
     , offset_(offsetSettings(s))
-    , identification_(identificationLimits(s)) {}
+    , identification_(identificationLimits(s)) {
+    positions_.setNoiseModel(s.velocity_noise_model);
+}
 
 void AdaptiveController::reset() {
     positions_.reset();
@@ -50,6 +52,7 @@ void AdaptiveController::reset() {
 
 void AdaptiveController::setSettings(const ControllerSettings& s) {
     s_ = s;
+    positions_.setNoiseModel(s.velocity_noise_model);
     offset_.setSettings(offsetSettings(s));
     identification_.setLimits(identificationLimits(s));
 }

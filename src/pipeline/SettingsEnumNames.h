@@ -32,6 +32,12 @@ struct EnumNames<control::EndOfPath> {
         {{control::EndOfPath::Hold, "hold"}, {control::EndOfPath::Stop, "stop"}}};
 };
 template <>
+struct EnumNames<control::VelocityNoiseModel> {
+    static constexpr std::array<std::pair<control::VelocityNoiseModel, std::string_view>, 2> kNames{
+        {{control::VelocityNoiseModel::IndependentSteps, "independent-steps"},
+         {control::VelocityNoiseModel::Covariance, "covariance"}}};
+};
+template <>
 struct EnumNames<vision::Polarity> {
     static constexpr std::array<std::pair<vision::Polarity, std::string_view>, 3> kNames{
         {{vision::Polarity::Dark, "dark"},

@@ -189,6 +189,7 @@ void setUpControl(const TrialConfig& config, TrialAngles& angles, PipelineSettin
     settings.control.field_magnitude_mT = trialFieldMagnitude_mT(config);
     // The experimenter knows the kind of bead: an induced moment is known only modulo 180 deg.
     settings.control.axial_offset = induced && config.axial_offset_when_induced;
+    settings.control.velocity_noise_model = config.velocity_noise_model;
 }
 
 // Where a trial's task is, in the image's lab coordinates.

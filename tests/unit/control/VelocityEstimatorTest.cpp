@@ -75,6 +75,85 @@ TEST(VelocityEstimator, NoiseEstimateMatchesTheScatterOfBrownianEstimates) {
     EXPECT_NEAR(reported / count, expected, 0.1 * expected);
 }
 
+// A camera at fps tracks a robot drifting 8 µm/s along x with diffusion D and a position
+// error of sigma per frame (independent between frames). Returns, over non-overlapping windows
+// of n positions, the mean reported variance of a velocity component and the empirical one.
+struct NoiseCheck {
+    double reported_var{0.0};
+    double empirical_var{0.0};
+    double expected_var{0.0};  // (2 D T + 2 sigma^2) / T^2, T the window's span
+};
+
+NoiseCheck checkNoiseModel(VelocityNoiseModel model, double fps, int n, double d_um2_s,
+                           double sigma_um, int windows) {
+    const double dt = 1.0 / fps;
+    std::mt19937 rng(11);
+    std::normal_distribution<double> n01(0.0, 1.0);
+    VelocityEstimator est(static_cast<std::size_t>(n) + 8);
+    est.setNoiseModel(model);
+    LabVec_um truth{};
+    double reported = 0.0;
+    double empirical = 0.0;
+    int count = 0;
+    for (int k = 0; count < windows; ++k) {
+        truth += LabVec_um{8.0 * dt, 0.0} +
+                 LabVec_um{n01(rng), n01(rng)} * std::sqrt(2.0 * d_um2_s * dt);
+        est.push(k * dt, truth + LabVec_um{n01(rng), n01(rng)} * sigma_um);
+        if (k >= n && k % n == 0) {
+            const VelocityEstimate e = est.lastN(n);
+            empirical += e.velocity_um_s.y * e.velocity_um_s.y;
+            reported += e.noise_um_s * e.noise_um_s;
+            ++count;
+        }
+    }
+    const double span_s = (n - 1) * dt;
+    return {reported / count, empirical / count,
+            (2.0 * d_um2_s * span_s + 2.0 * sigma_um * sigma_um) / (span_s * span_s)};
+}
+
+TEST(VelocityEstimator, CovarianceModelSeesThroughTheTrackersPositionErrorAtAFastCamera) {
+    // 200 fps, 60 positions (0.295 s), D = 0.09 µm^2/s and 0.05 µm of position error: each
+    // 5 ms step is mostly position error, which cancels in the window's mean but not in the
+    // steps' scatter. Independent steps then count it 59 times instead of twice.
+    const NoiseCheck independent =
+        checkNoiseModel(VelocityNoiseModel::IndependentSteps, 200.0, 60, 0.09, 0.05, 1000);
+    const NoiseCheck covariance =
+        checkNoiseModel(VelocityNoiseModel::Covariance, 200.0, 60, 0.09, 0.05, 1000);
+    // 1000 windows: the empirical variance is good to about 4.5 %.
+    EXPECT_NEAR(covariance.empirical_var, covariance.expected_var, 0.12 * covariance.expected_var);
+    EXPECT_NEAR(covariance.reported_var, covariance.expected_var, 0.12 * covariance.expected_var);
+    EXPECT_GT(independent.reported_var, 4.0 * independent.expected_var)
+        << "independent steps overstate a fast camera's velocity noise";
+}
+
+TEST(VelocityEstimator, CovarianceModelAgreesWithIndependentStepsForBrownianSteps) {
+    // Without position error the steps are independent and both models are right.
+    for (const VelocityNoiseModel model :
+         {VelocityNoiseModel::IndependentSteps, VelocityNoiseModel::Covariance}) {
+        const NoiseCheck c = checkNoiseModel(model, 30.0, 20, 0.09, 0.0, 1000);
+        EXPECT_NEAR(c.reported_var, c.expected_var, 0.12 * c.expected_var);
+        EXPECT_NEAR(c.empirical_var, c.expected_var, 0.12 * c.expected_var);
+    }
+}
+
+TEST(VelocityEstimator, CovarianceModelNeedsEightSteps) {
+    // Shorter windows cannot tell position error from diffusion: they keep independent steps.
+    const auto noiseOver = [](VelocityNoiseModel model, int n) {
+        VelocityEstimator est(64);
+        est.setNoiseModel(model);
+        std::mt19937 rng(3);
+        std::normal_distribution<double> n01(0.0, 1.0);
+        for (int k = 0; k < 40; ++k)
+            est.push(k * 0.005, LabVec_um{0.04 * k, 0.0} + LabVec_um{n01(rng), n01(rng)} * 0.05);
+        return est.lastN(n).noise_um_s;
+    };
+    const int short_window = VelocityEstimator::kMinCovarianceSteps;  // positions: one step fewer
+    EXPECT_DOUBLE_EQ(noiseOver(VelocityNoiseModel::Covariance, short_window),
+                     noiseOver(VelocityNoiseModel::IndependentSteps, short_window));
+    EXPECT_LT(noiseOver(VelocityNoiseModel::Covariance, 30),
+              0.7 * noiseOver(VelocityNoiseModel::IndependentSteps, 30));
+}
+
 TEST(VelocityEstimator, AdaptiveWindowGrowsWithTheNoise) {
     auto chosenN = [](double diffusion) {
         std::mt19937 rng(3);

@@ -28,6 +28,12 @@ enum class PathFollowing { NodeByNode = 1, PurePursuit };
 // What to do after the last node: orbit it (Hold) or switch the field off (Stop).
 enum class EndOfPath { Hold = 1, Stop };
 
+// How the velocity's noise is estimated from the window's steps (VelocityEstimator):
+// IndependentSteps: every step's error is independent (Brownian motion dominates a step).
+// Covariance: the steps' lag-1 covariance separates the tracker's position error, which
+// cancels in the window's mean, from diffusion, which does not (a fast camera's case).
+enum class VelocityNoiseModel { IndependentSteps = 1, Covariance };
+
 struct ControllerSettings {
     ControllerMode mode{ControllerMode::Adaptive};
     // In-plane field magnitude; the direction is what the controller chooses.
@@ -48,6 +54,7 @@ struct ControllerSettings {
     // and its velocity was noisier than at 30 fps (docs/performance.md, "Frame rate").
     double adaptive_window_min_s{0.1};
     double adaptive_window_max_s{1.47};
+    VelocityNoiseModel velocity_noise_model{VelocityNoiseModel::IndependentSteps};
 
     // --- paper-as-coded (the authors' code; see PaperAsCodedController) ---
     int as_coded_velocity_frames{15};

@@ -4,6 +4,7 @@
 
 #include <cstddef>
 
+#include "microsteer/control/ControllerSettings.h"
 #include "microsteer/control/RingBuffer.h"
 #include "microsteer/core/Vec2.h"
 
@@ -12,8 +13,9 @@ namespace microsteer::control {
 struct VelocityEstimate {
     bool valid{false};
     LabVec_um velocity_um_s{};
-    // Standard deviation of each velocity component, from the scatter of the per-frame
-    // steps (Brownian steps are independent, so sigma_mean = sigma_step / sqrt(n-1)).
+    // Standard deviation of each velocity component of the mean, from the scatter of the
+    // per-frame steps: with independent steps sigma_mean = sigma_step / sqrt(n-1); with the
+    // covariance model the position error's share, which cancels in the mean, is removed.
     double noise_um_s{0.0};
     // |v| / noise: heading noise is about 1/snr rad.
     double heading_snr{0.0};
@@ -25,6 +27,10 @@ struct VelocityEstimate {
 class VelocityEstimator {
   public:
     explicit VelocityEstimator(std::size_t capacity = 128);
+
+    // Covariance needs this many steps in a window; shorter ones use independent steps.
+    static constexpr int kMinCovarianceSteps = 8;
+    void setNoiseModel(VelocityNoiseModel model) { noise_model_ = model; }
 
     void reset() { history_.clear(); }
     void push(double time_s, LabVec_um position_um);
@@ -52,7 +58,12 @@ class VelocityEstimator {
         double time_s{0.0};
         LabVec_um position_um{};
     };
+    // Per-component variance of the mean velocity over the steps from `oldest` (fromBack
+    // index) to the newest `newest`, given that mean.
+    double meanVariance(std::size_t oldest, std::size_t newest, LabVec_um mean_um_s) const;
+
     RingBuffer<Sample> history_;
+    VelocityNoiseModel noise_model_{VelocityNoiseModel::IndependentSteps};
 };
 
 }  // namespace microsteer::control

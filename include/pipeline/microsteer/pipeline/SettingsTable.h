@@ -177,6 +177,7 @@ void controlFields(V& v, S& s) {
     v("target_heading_snr", s.target_heading_snr, SettingRange{0.1, 1000.0, ""});
     v("adaptive_window_min_s", s.adaptive_window_min_s, SettingRange{0.0, 10.0, "s"});
     v("adaptive_window_max_s", s.adaptive_window_max_s, SettingRange{0.01, 10.0, "s"});
+    v("velocity_noise_model", s.velocity_noise_model);
     v("offset_window_s", s.offset_window_s, SettingRange{0.1, 600.0, "s"});
     v("field_settle_s", s.field_settle_s, SettingRange{0.0, 60.0, "s"});
     v("field_change_threshold_rad", s.field_change_threshold_rad, SettingRange{0.0, kPi, "rad"});

@@ -38,6 +38,8 @@ struct TrialConfig {
     // Under the induced model the controller learns the offset modulo 180 deg
     // (control.axial_offset); false runs it as for a dipole, for comparison.
     bool axial_offset_when_induced{true};
+    // The velocity window's noise model (control.velocity_noise_model).
+    control::VelocityNoiseModel velocity_noise_model{control::VelocityNoiseModel::IndependentSteps};
     // The controller's in-plane field magnitude. Unset: 1 mT for the dipole, 2 mT for the
     // induced moment, whose torque goes as B^2: at 1 mT it turns at most 0.6 rad/s, a
     // turning circle of 13 um, too wide to come within arrival_um of a target.
