@@ -37,6 +37,7 @@ microsteer_target_defaults(microsteer_coils_model)
 
 add_library(microsteer_coils STATIC
   AmplifierDriver.cpp
+  AmplifierIoSession.cpp
   AmplifierHello.cpp
   DeviceListing.cpp
   InMemoryTransport.cpp

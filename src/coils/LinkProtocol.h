@@ -11,6 +11,7 @@
 #include "microsteer/coils/CoilDriver.h"
 #include "microsteer/coils/ProtocolV1.h"
 #include "microsteer/core/Coils.h"
+#include "microsteer/core/Result.h"
 
 namespace microsteer::coils {
 
@@ -58,6 +59,24 @@ class LinkProtocol {
     virtual void decode(std::span<const std::uint8_t> bytes, std::vector<LinkEvent>& out) = 0;
     virtual std::uint64_t errors() const = 0;
     virtual std::string name() const = 0;
+
+    // What is wrong with the link's configuration before a byte goes out (nothing by default).
+    virtual std::optional<Error> configurationError(const std::string&) const {
+        return std::nullopt;
+    }
+    // The status message once connected, for a protocol without a handshake (HELLO says it
+    // otherwise); `device`: the transport.
+    virtual std::string connectedMessage(const std::string& device) const {
+        return "connected to " + device;
+    }
+    // The status message once armed.
+    virtual std::string armedMessage() const { return "armed"; }
+    // Whether the firmware renders a waveform from its own clock, so the host takes its phase
+    // from what it measures rather than from the send and ACK times.
+    virtual bool waveformPhaseFromMeasurement() const { return false; }
+    // What else a measured current off its command may mean, appended to the fault message
+    // (", or ..."; empty when nothing else).
+    virtual std::string mismatchCauses() const { return {}; }
 };
 
 }  // namespace microsteer::coils

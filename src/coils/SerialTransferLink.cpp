@@ -20,6 +20,28 @@ std::string SerialTransferLink::name() const {
                : "SerialTransfer, main2 (" + layout_.describe() + ")";
 }
 
+std::optional<Error> SerialTransferLink::configurationError(const std::string& device) const {
+    if (Result<void> fs = serialtransfer::validateFullScale(full_scale_A_, device); !fs)
+        return fs.error();
+    return std::nullopt;
+}
+
+std::string SerialTransferLink::connectedMessage(const std::string& device) const {
+    if (firmware_ == SerialTransferFirmware::Main2) {
+        return "connected to the main2 firmware on " + device +
+               ": it never replies, so nothing the coils do is confirmed (no measured currents, "
+               "no fault detection, no watchdog)";
+    }
+    return "connected to the main_new_arduino firmware on " + device +
+           " (its status stream runs; it has no watchdog: zeros are sent on every stop)";
+}
+
+std::string SerialTransferLink::armedMessage() const {
+    return firmware_ == SerialTransferFirmware::Main2
+               ? "armed, unconfirmed (main2 never replies; the host is the only watchdog)"
+               : "armed (SerialTransfer: the host is the only watchdog)";
+}
+
 serialtransfer::RollingFirmware rollingFirmwareOf(SerialTransferFirmware firmware) {
     return firmware == SerialTransferFirmware::MainNewArduino
                ? serialtransfer::RollingFirmware::MainNewArduino

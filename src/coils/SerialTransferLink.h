@@ -42,6 +42,14 @@ class SerialTransferLink final : public LinkProtocol {
     void decode(std::span<const std::uint8_t> bytes, std::vector<LinkEvent>& out) override;
     std::uint64_t errors() const override { return decoder_.stats().errors() + bad_payloads_; }
     std::string name() const override;
+    // The full scale per channel must make sense (serialtransfer::validateFullScale).
+    std::optional<Error> configurationError(const std::string& device) const override;
+    std::string connectedMessage(const std::string& device) const override;
+    std::string armedMessage() const override;
+    bool waveformPhaseFromMeasurement() const override { return true; }  // its own micros()
+    std::string mismatchCauses() const override {
+        return ", or coils.full_scale_A not the board's";
+    }
 
   private:
     SerialTransferFirmware firmware_;

@@ -38,7 +38,16 @@
 
 namespace microsteer::coils {
 
-class IoWakeup;  // src/coils/IoWakeup.h
+class IoWakeup;            // src/coils/IoWakeup.h
+class AmplifierIoSession;  // src/coils/AmplifierIoSession.h: the I/O thread
+
+// The I/O thread's state (docs/coils.md, "The I/O thread's states"). Connecting: the port opens
+// and the handshake runs. Disarmed: zeros (repeated for firmware without a watchdog); an arm
+// request goes out from here. Armed: commands, keep-alive and the checks. Fault: disarmed by a
+// fault (zeros and DISARM went out), latched until an arm request. Stopped: the thread ended
+// (the driver exits, the handshake failed or the transport is gone).
+enum class AmplifierIoState { Connecting, Disarmed, Armed, Fault, Stopped };
+const char* toString(AmplifierIoState state);
 
 // V1: microsteer's own. SerialTransfer: the lab's main_new_arduino firmware (duty cycles,
 // status streamed every 20 ms). SerialTransferMain2: its older main2 firmware (field-level
@@ -134,10 +143,11 @@ class AmplifierDriver final : public CoilDriver {
     std::optional<v1::HelloInfo> firmware() const;
     // How the I/O thread is scheduled (real-time or not, and why); empty until it has started.
     std::string ioThreadScheduling() const;
+    // The I/O thread's state, as of the end of its newest pass (diagnostics and tests).
+    AmplifierIoState ioState() const { return io_state_.load(); }
 
   private:
-    struct IoState;
-    void run();
+    friend class AmplifierIoSession;  // the I/O thread: shares the state below with callers
     // Takes the HELLO's limits (the effective limit narrows to them); an error refuses it.
     Result<void> acceptHello(const v1::HelloInfo& hello, const std::string& device);
     // The error applyWaveform() answers with, or nothing when waveforms go out.
@@ -188,6 +198,7 @@ class AmplifierDriver final : public CoilDriver {
     std::atomic<bool> armed_{false};
     std::atomic<std::uint64_t> stop_generation_{0};
     std::atomic<bool> exit_{false};
+    std::atomic<AmplifierIoState> io_state_{AmplifierIoState::Connecting};
 
     std::thread thread_;  // last: started after everything above exists
 };
