@@ -1,19 +1,20 @@
-# The interface every frame source implements and every consumer reads (Frame, FrameSource):
-# headers only, so the simulator, the recorder and tests need neither Aravis nor videoio.
+# The interface every frame source implements and every consumer reads (Frame, FrameSource)
+# and the one frame hand-over (LatestFrameSlot): headers only, so the simulator, the recorder
+# and tests need neither Aravis nor videoio.
 add_library(microsteer_camera_interface INTERFACE)
 microsteer_public_headers(microsteer_camera_interface camera_interface)
-target_link_libraries(microsteer_camera_interface INTERFACE microsteer_core opencv_core)
+target_link_libraries(microsteer_camera_interface INTERFACE microsteer_core opencv_core Threads::Threads)
 
 # camera: the FrameSource implementations for real inputs (OpenCV camera, video file, image
 # sequence, GenICam through Aravis) and openCameraSource(), which picks one from a spec string.
 add_library(microsteer_camera STATIC
-  LatestFrameSlot.cpp
   FrameIdUnwrapper.cpp
   HardwareClockMapper.cpp
   VideoFileSource.cpp
   FileReadWithDeadline.cpp
   ImageSequencePattern.cpp
   ImageSequenceSource.cpp
+  PushFrameTarget.cpp
   OpenCvCameraSource.cpp
   GenicamPixelFormat.cpp
   GenicamSource.cpp

@@ -12,9 +12,9 @@
 
 #include "AravisObject.h"
 #include "GenicamPixelFormat.h"
+#include "PushFrameTarget.h"
 #include "microsteer/camera/FrameIdUnwrapper.h"
 #include "microsteer/camera/HardwareClockMapper.h"
-#include "microsteer/camera/LatestFrameSlot.h"
 
 namespace microsteer::camera {
 
@@ -112,8 +112,7 @@ class GenicamSource::Impl {
             frame_rate_fps_ = arv_camera_get_frame_rate(cam, error.out());
         }
         error.out();  // a camera without a readable rate simply has no nominal one
-        slot_.clearError();
-        slot_.discardPending();
+        frames_.restart();
         stop_ = false;
         thread_ = std::thread([this] { captureLoop(); });
         return {};
@@ -132,9 +131,12 @@ class GenicamSource::Impl {
         }
     }
 
-    Result<FramePtr> grab(std::chrono::milliseconds timeout) { return slot_.take(timeout, name_); }
+    Result<FramePtr> grab(std::chrono::milliseconds timeout) {
+        return frames_.grab(timeout, name_);
+    }
+    void attach(const std::shared_ptr<LatestFrameSlot>& slot) { frames_.attach(slot); }
 
-    std::uint64_t droppedFrames() const { return slot_.replacedFrames() + missed_.load(); }
+    std::uint64_t droppedFrames() const { return frames_.droppedBeforeAttach() + missed_.load(); }
     std::uint64_t missedFrames() const { return missed_.load(); }
 
     // ---- settings --------------------------------------------------------------------------
@@ -522,9 +524,10 @@ class GenicamSource::Impl {
         while (!stop_) {
             if (control_lost_) {
                 lost_ = true;
-                slot_.fail(makeError(ErrorCategory::Disconnected,
-                                     name_ + ": control channel lost (unplugged or powered off?); "
-                                             "open the source again once it is back"));
+                frames_.publishEnd(
+                    makeError(ErrorCategory::Disconnected,
+                              name_ + ": control channel lost (unplugged or powered off?); "
+                                      "open the source again once it is back"));
                 return;
             }
             ArvBuffer* buffer = arv_stream_timeout_pop_buffer(stream, kPopTimeout_us);
@@ -533,9 +536,10 @@ class GenicamSource::Impl {
                 if (arrival - last_buffer > kSilenceBeforeProbe) {
                     if (!cameraAnswers()) {
                         lost_ = true;
-                        slot_.fail(makeError(ErrorCategory::Disconnected,
-                                             name_ + ": no frames and no answer (unplugged?); "
-                                                     "open the source again once it is back"));
+                        frames_.publishEnd(makeError(ErrorCategory::Disconnected,
+                                                     name_ +
+                                                         ": no frames and no answer (unplugged?); "
+                                                         "open the source again once it is back"));
                         return;
                     }
                     last_buffer = arrival;
@@ -568,7 +572,8 @@ class GenicamSource::Impl {
         if (!image) {
             ++missed_;
             if (image.error().category == ErrorCategory::Protocol) {
-                slot_.fail(makeError(ErrorCategory::Fatal, name_ + ": " + image.error().message));
+                frames_.publishEnd(
+                    makeError(ErrorCategory::Fatal, name_ + ": " + image.error().message));
                 stop_ = true;
             }
             return;
@@ -589,7 +594,7 @@ class GenicamSource::Impl {
                 ? static_cast<double>(static_cast<std::int64_t>(hardware_ns - first_hardware_ns_)) *
                       1e-9
                 : toSeconds(arrival - first_arrival_);
-        slot_.publish(std::move(frame));
+        frames_.publish(std::move(frame), arrival);
     }
 
     std::string device_id_;
@@ -608,7 +613,7 @@ class GenicamSource::Impl {
     std::mutex control_mutex_;
     std::atomic<bool> stop_{false};
     std::thread thread_;
-    LatestFrameSlot slot_;
+    PushFrameTarget frames_;  // the source's own slot, or the attached consumer's
     std::atomic<std::uint64_t> missed_{0};
 
     // Capture-thread state.
@@ -669,6 +674,10 @@ GenicamSource::~GenicamSource() = default;
 
 Result<FramePtr> GenicamSource::grab(std::chrono::milliseconds timeout) {
     return impl_->grab(timeout);
+}
+bool GenicamSource::attach(const std::shared_ptr<LatestFrameSlot>& slot) {
+    impl_->attach(slot);
+    return true;
 }
 std::string GenicamSource::describe() const {
     return impl_->describe();

@@ -8,7 +8,7 @@
 #include <sstream>
 #include <utility>
 
-#include "microsteer/camera/LatestFrameSlot.h"
+#include "PushFrameTarget.h"
 
 namespace microsteer::camera {
 
@@ -32,7 +32,7 @@ struct OpenCvCameraSource::Capture {
     Capture(std::string n, cv::VideoCapture v) : name(std::move(n)), video(std::move(v)) {}
     const std::string name;
     cv::VideoCapture video;
-    LatestFrameSlot slot;
+    PushFrameTarget frames;  // the source's own slot, or the attached consumer's
     std::atomic<bool> stop{false};
     std::mutex finished_mutex;
     std::condition_variable finished_cv;
@@ -49,8 +49,8 @@ void captureLoop(OpenCvCameraSource::Capture& c) {
         cv::Mat image;
         if (!c.video.read(image) || image.empty()) {
             if (++failed_reads >= kFailedReadsUntilDisconnected) {
-                c.slot.fail(makeError(ErrorCategory::Disconnected,
-                                      c.name + ": stopped delivering frames (unplugged?)"));
+                c.frames.publishEnd(makeError(ErrorCategory::Disconnected,
+                                              c.name + ": stopped delivering frames (unplugged?)"));
                 break;
             }
             continue;
@@ -66,7 +66,7 @@ void captureLoop(OpenCvCameraSource::Capture& c) {
         frame->arrival_time = now;
         frame->capture_time = now;
         frame->source_time_s = toSeconds(now - first);
-        c.slot.publish(std::move(frame));
+        c.frames.publish(std::move(frame), now);
     }
     const std::lock_guard lock(c.finished_mutex);
     c.finished = true;
@@ -124,11 +124,16 @@ OpenCvCameraSource::~OpenCvCameraSource() {
 }
 
 std::uint64_t OpenCvCameraSource::droppedFrames() const {
-    return capture_->slot.replacedFrames();
+    return capture_->frames.droppedBeforeAttach();
 }
 
 Result<FramePtr> OpenCvCameraSource::grab(std::chrono::milliseconds timeout) {
-    return capture_->slot.take(timeout, capture_->name);
+    return capture_->frames.grab(timeout, capture_->name);
+}
+
+bool OpenCvCameraSource::attach(const std::shared_ptr<LatestFrameSlot>& slot) {
+    capture_->frames.attach(slot);
+    return true;
 }
 
 std::string OpenCvCameraSource::describe() const {

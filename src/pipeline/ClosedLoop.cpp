@@ -8,7 +8,6 @@
 #include <thread>
 
 #include "CommandInbox.h"
-#include "LatestFrameSlot.h"
 #include "SnapshotPool.h"
 #include "microsteer/coils/ActuationModel.h"
 #include "microsteer/core/ThreadPriority.h"
@@ -29,13 +28,16 @@ constexpr std::chrono::milliseconds kCaptureJoinTimeout{1000};
 
 enum class CapturePriority { NotYetKnown, Realtime, Normal };
 
-// What the capture thread uses. Shared with it, so that a capture thread left behind by stop()
-// keeps its source and its slot alive until its grab() returns.
+// The source and the slot the loop thread takes frames from: the one slot a frame passes
+// through. A push source publishes into it from its own thread; a pull source is grabbed by the
+// capture thread, which publishes. Shared with that thread, so that a capture thread left
+// behind by stop() keeps its source and the slot alive until its grab() returns.
 struct CaptureShared {
     explicit CaptureShared(std::unique_ptr<camera::FrameSource> source)
         : camera(std::move(source)) {}
     const std::unique_ptr<camera::FrameSource> camera;
-    LatestFrameSlot slot;
+    const std::shared_ptr<camera::LatestFrameSlot> slot{
+        std::make_shared<camera::LatestFrameSlot>()};
     std::atomic<bool> stopping{false};
     std::atomic<CapturePriority> priority{CapturePriority::NotYetKnown};
     std::mutex finished_mutex;
@@ -68,9 +70,13 @@ class ClosedLoop::Impl {
         if (started_ || running_.exchange(true))
             return;
         started_ = true;
-        const int priority = realTimePriorityWanted() ? settings_.loop.loop_priority - 1 : 0;
-        capture_thread_ =
-            std::thread([shared = capture_, priority] { captureLoop(*shared, priority); });
+        // A push source publishes into the loop's slot from its own thread: no capture thread.
+        source_pushes_ = capture_->camera->attach(capture_->slot);
+        if (!source_pushes_) {
+            const int priority = realTimePriorityWanted() ? settings_.loop.loop_priority - 1 : 0;
+            capture_thread_ =
+                std::thread([shared = capture_, priority] { captureLoop(*shared, priority); });
+        }
         loop_thread_ = std::thread([this] { steerLoop(); });
     }
 
@@ -82,8 +88,9 @@ class ClosedLoop::Impl {
         events_.loop("stop", EventSeverity::Info, "stop requested");
         stopping_ = true;
         capture_->stopping = true;
-        capture_->slot.wakeUp();
-        // The loop thread never blocks for long: it waits on the slot in heartbeats.
+        capture_->slot->interrupt();
+        // The loop thread never blocks for long: it waits on the slot in heartbeats, and the
+        // interrupt wakes it at once.
         if (loop_thread_.joinable())
             loop_thread_.join();
         // The loop thread has ended, so nothing sends currents any more: zero them now, and
@@ -131,13 +138,13 @@ class ClosedLoop::Impl {
         while (!shared.stopping) {
             Result<camera::FramePtr> grabbed = shared.camera->grab(kHeartbeat);
             if (grabbed.ok()) {
-                shared.slot.publish(std::move(grabbed.value()), SteadyClock::now());
+                shared.slot->publish(std::move(grabbed.value()), SteadyClock::now());
                 continue;
             }
             const Error& e = grabbed.error();
             if (e.category == ErrorCategory::Timeout || e.category == ErrorCategory::Transient)
                 continue;
-            shared.slot.publishEnd(e);
+            shared.slot->publishEnd(e);
             break;
         }
         const std::lock_guard lock(shared.finished_mutex);
@@ -172,6 +179,8 @@ class ClosedLoop::Impl {
             scheduling_ =
                 "loop thread: normal priority (the source delivers as fast as it is read, not at "
                 "its own rate)";
+        if (source_pushes_)
+            scheduling_ += "; frames published by the camera's own thread";
         core_.events().loop("start", EventSeverity::Info, scheduling_);
         try {
             steerUntilStopped();
@@ -197,8 +206,7 @@ class ClosedLoop::Impl {
     void steerUntilStopped() {
         core_.restartFrameWatchdog(SteadyClock::now());
         while (!stopping_) {
-            LatestFrameSlot::Taken taken =
-                capture_->slot.take(kHeartbeat, [this] { return stopping_.load(); });
+            camera::LatestFrameSlot::Taken taken = capture_->slot->take(kHeartbeat);
             if (emergency_requested_.exchange(false))
                 core_.emergencyStop();
             if (!taken.frame) {
@@ -247,7 +255,7 @@ class ClosedLoop::Impl {
             snapshot->scheduling += "; capture thread: normal priority";
         snapshot->loop_ended = ended_;
         snapshot->statistics.frames_dropped =
-            capture_->slot.dropped() + capture_->camera->droppedFrames();
+            capture_->slot->dropped() + capture_->camera->droppedFrames();
         if (!end_message_.empty())
             snapshot->message = end_message_;
         // The end-of-stream and the after-stop snapshots carry no new frame: not counted.
@@ -292,6 +300,7 @@ class ClosedLoop::Impl {
 
     std::atomic<bool> running_{false};
     bool started_{false};
+    bool source_pushes_{false};  // set by start() before the loop thread exists
     std::atomic<bool> stopping_{false};
     std::atomic<bool> emergency_requested_{false};
     std::thread capture_thread_;

@@ -31,12 +31,10 @@ constexpr std::string_view kReplayScheme = "replay:";
 Result<std::unique_ptr<camera::FrameSource>> openSource(const PipelineSettings& settings) {
     const std::string& spec = settings.source.spec;
     if (spec.rfind(kReplayScheme, 0) == 0) {
-        // Paced by itself, at the recorded frames' own times, when the source is to be played at
-        // its frame rate (the GUI): a source setting, not the simulator's realtime, and never
-        // wrapped in PacedFrameSource as well (openDevices).
+        // As fast as it is read; played at its frame rate by PacedFrameSource like any recorded
+        // material (openDevices), when the source setting says so.
         Result<std::unique_ptr<record::ReplaySource>> replay =
-            record::ReplaySource::open(spec.substr(kReplayScheme.size()),
-                                       record::ReplayOptions{settings.source.play_at_frame_rate});
+            record::ReplaySource::open(spec.substr(kReplayScheme.size()));
         if (!replay)
             return replay.error();
         return std::unique_ptr<camera::FrameSource>(std::move(replay.value()));
@@ -206,10 +204,9 @@ Result<Devices> openDevices(const PipelineSettings& settings, const DeviceOpenOb
         if (!with_camera)
             return with_camera.error();
         devices = std::move(with_camera.value());
-        const bool paces_itself =
-            isLiveCamera(settings.source.spec) || settings.source.spec.starts_with(kReplayScheme);
-        if (!paces_itself && settings.source.play_at_frame_rate)
-            devices.camera = std::make_unique<PacedFrameSource>(std::move(devices.camera));
+        // Paced once, here, when source.play_at_frame_rate says so (never by
+        // simulation.realtime, which is the simulated microscope's).
+        devices.camera = pacedIfPlayedAtFrameRate(settings, std::move(devices.camera));
         devices.source_sets_the_pace = sourceSetsThePace(settings);
     }
     events->append(deviceLabel(DeviceRole::Source, settings), "open", EventSeverity::Info,

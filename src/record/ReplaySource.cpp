@@ -4,7 +4,6 @@
 
 #include <cmath>
 #include <fstream>
-#include <thread>
 #include <utility>
 
 #include "microsteer/record/CsvTable.h"
@@ -72,8 +71,7 @@ std::vector<ReplaySource::Timing> videoTiming(const std::filesystem::path& stem)
 
 }  // namespace
 
-Result<std::unique_ptr<ReplaySource>> ReplaySource::open(const std::filesystem::path& path,
-                                                         ReplayOptions options) {
+Result<std::unique_ptr<ReplaySource>> ReplaySource::open(const std::filesystem::path& path) {
     const auto stem = stemOf(path);
     std::filesystem::path video;
     for (const char* ext : kRawVideos) {
@@ -104,18 +102,16 @@ Result<std::unique_ptr<ReplaySource>> ReplaySource::open(const std::filesystem::
         !timing.empty() ? timing.size()
                         : static_cast<std::size_t>(reader.value()->frameCountHint());
     return std::make_unique<ReplaySource>(std::move(reader.value()), video, std::move(timing), fps,
-                                          frame_count, options);
+                                          frame_count);
 }
 
 ReplaySource::ReplaySource(std::unique_ptr<VideoFileReader> reader, std::filesystem::path video,
-                           std::vector<Timing> timing, double fps, std::size_t frame_count,
-                           ReplayOptions options)
+                           std::vector<Timing> timing, double fps, std::size_t frame_count)
     : reader_(std::move(reader))
     , video_(std::move(video))
     , timing_(std::move(timing))
     , fps_(fps)
-    , frame_count_(frame_count)
-    , options_(options) {}
+    , frame_count_(frame_count) {}
 
 ReplaySource::~ReplaySource() = default;
 
@@ -134,56 +130,36 @@ ReplaySource::Timing ReplaySource::timingOf(std::size_t index, double pts_s) {
     return {timing_.back().sequence + extra, timing_.back().t_s + since_last_row_s};
 }
 
-Result<camera::FramePtr> ReplaySource::grab(std::chrono::milliseconds timeout) {
-    if (!pending_) {
-        Result<VideoFrame> decoded = reader_->read();
-        if (!decoded) {
-            if (decoded.error().category == ErrorCategory::EndOfStream)
-                return makeError(ErrorCategory::EndOfStream,
-                                 "replay of " + video_.string() + " finished");
-            return decoded.error();
-        }
-        const Timing timing = timingOf(next_, decoded->pts_s);
-        auto frame = std::make_shared<camera::Frame>();
-        frame->image = std::move(decoded->image);
-        frame->sequence = timing.sequence;
-        frame->source_time_s = timing.t_s;
-        pending_ = std::move(frame);
-        ++next_;
+Result<camera::FramePtr> ReplaySource::grab(std::chrono::milliseconds /*timeout*/) {
+    Result<VideoFrame> decoded = reader_->read();
+    if (!decoded) {
+        if (decoded.error().category == ErrorCategory::EndOfStream)
+            return makeError(ErrorCategory::EndOfStream,
+                             "replay of " + video_.string() + " finished");
+        return decoded.error();
     }
-    if (options_.paced) {
-        // At the recorded pace: each frame when its source time has passed since the first.
-        const auto now = SteadyClock::now();
-        if (!started_) {
-            started_ = now;
-            first_t_s_ = pending_->source_time_s;
-        }
-        const auto due = *started_ + std::chrono::duration_cast<SteadyClock::duration>(
-                                         Seconds(pending_->source_time_s - first_t_s_));
-        if (due - now > timeout) {
-            std::this_thread::sleep_for(timeout);
-            return makeError(ErrorCategory::Timeout, "replay: next frame not due yet");
-        }
-        std::this_thread::sleep_until(due);
-    }
-    pending_->capture_time = SteadyClock::now();
-    pending_->arrival_time = pending_->capture_time;
-    return camera::FramePtr(std::exchange(pending_, nullptr));
+    const Timing timing = timingOf(next_, decoded->pts_s);
+    ++next_;
+    auto frame = std::make_shared<camera::Frame>();
+    frame->image = std::move(decoded->image);
+    frame->sequence = timing.sequence;
+    frame->source_time_s = timing.t_s;
+    frame->capture_time = SteadyClock::now();
+    frame->arrival_time = frame->capture_time;
+    return camera::FramePtr(std::move(frame));
 }
 
 std::string ReplaySource::describe() const {
     return "replay of " + video_.filename().string() + " (" + std::to_string(frame_count_) +
-           " frames, " + std::to_string(static_cast<int>(fps_ + 0.5)) + " fps" +
-           (options_.paced ? ", paced" : "") + ")";
+           " frames, " + std::to_string(static_cast<int>(fps_ + 0.5)) + " fps)";
 }
 
 std::optional<double> ReplaySource::nominalFps() const {
     return fps_;
 }
 
-Result<std::unique_ptr<camera::FrameSource>> openReplaySource(const std::filesystem::path& path,
-                                                              ReplayOptions options) {
-    auto r = ReplaySource::open(path, options);
+Result<std::unique_ptr<camera::FrameSource>> openReplaySource(const std::filesystem::path& path) {
+    auto r = ReplaySource::open(path);
     if (!r)
         return r.error();
     return std::unique_ptr<camera::FrameSource>(std::move(r.value()));

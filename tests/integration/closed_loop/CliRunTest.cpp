@@ -148,9 +148,10 @@ TEST(CliRun, ARawRecordingReplaysAsASource) {
     EXPECT_EQ(o.status, 0) << o.output;
     EXPECT_NE(o.output.find("frames: 25"), std::string::npos) << o.output;
     EXPECT_NE(o.output.find("end of the source"), std::string::npos) << o.output;
-    EXPECT_EQ(o.output.find(", paced"), std::string::npos) << o.output;  // offline: at once
-    // Watched in real time, the replay paces itself at its frames' recorded times, once: not
-    // also through the generic frame-rate pacer (it used to be both, and slept twice).
+    // Offline: at once.
+    EXPECT_EQ(o.output.find("played at its frame rate"), std::string::npos) << o.output;
+    // Watched in real time, the replay is paced at its frames' recorded times once, by the
+    // pacer of every recorded source (it used to be paced by itself and by that pacer too).
     const Outcome paced =
         runCli("run --source replay:" + raw.string() + " --frames 1000 --realtime");
     EXPECT_EQ(paced.status, 0) << paced.output;
@@ -161,13 +162,15 @@ TEST(CliRun, ARawRecordingReplaysAsASource) {
         return at == std::string::npos ? -1 : std::stoi(paced.output.substr(at + 1 + label.size()));
     };
     EXPECT_EQ(number_after("frames: ") + number_after("dropped frames: "), 25) << paced.output;
-    EXPECT_NE(paced.output.find(", paced)"), std::string::npos) << paced.output;
+    const auto pacer = paced.output.find("played at its frame rate");
+    ASSERT_NE(pacer, std::string::npos) << paced.output;
+    EXPECT_EQ(paced.output.find("played at its frame rate", pacer + 1), std::string::npos)
+        << paced.output;
     // The threaded loop reports the whole run's timing: the largest gap between two processed
     // frames, at least one frame interval when frames came one by one.
     const auto gap_at = paced.output.find("largest gap between processed frames: ");
     ASSERT_NE(gap_at, std::string::npos) << paced.output;
     EXPECT_NE(paced.output.find("whole run: p99.9 "), std::string::npos) << paced.output;
-    EXPECT_EQ(paced.output.find("played at its frame rate"), std::string::npos) << paced.output;
     std::filesystem::remove_all(folder);
 }
 

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <condition_variable>
 #include <cstdio>
+#include <filesystem>
 #include <mutex>
 #include <thread>
 
@@ -283,6 +284,115 @@ TEST(ClosedLoopWithAHangingSource, TheWatchdogStopsTheCoilsAndStopReturnsAnyway)
     gate->cv.notify_all();
     EXPECT_TRUE(
         gate->cv.wait_for(lock, std::chrono::seconds(10), [&] { return gate->source_destroyed; }));
+}
+
+// A camera with its own acquisition thread: once the loop has attached its slot, frames are
+// published straight into it (here by the test's thread, which stands for the camera's). It
+// counts grab() calls: a capture thread would make them.
+class PushingSource final : public camera::FrameSource {
+  public:
+    bool attach(const std::shared_ptr<camera::LatestFrameSlot>& slot) override {
+        slot_ = slot;
+        return true;
+    }
+    Result<camera::FramePtr> grab(std::chrono::milliseconds timeout) override {
+        ++grabs;
+        std::this_thread::sleep_for(timeout);
+        return makeError(ErrorCategory::Timeout, "pushing source: frames are pushed");
+    }
+    std::string describe() const override { return "pushing source"; }
+    std::optional<double> nominalFps() const override { return 30.0; }
+
+    camera::FramePtr push(std::uint64_t sequence) {
+        auto frame = std::make_shared<camera::Frame>();
+        frame->image = cv::Mat(48, 64, CV_8UC1, cv::Scalar(128));
+        frame->sequence = sequence;
+        frame->source_time_s = static_cast<double>(sequence) / 30.0;
+        camera::FramePtr published = std::move(frame);
+        slot_->publish(published, SteadyClock::now());
+        return published;
+    }
+    const std::shared_ptr<camera::LatestFrameSlot>& slot() const { return slot_; }
+    std::atomic<int> grabs{0};
+
+  private:
+    std::shared_ptr<camera::LatestFrameSlot> slot_;
+};
+
+// Pulled, never ending: a capture thread grabs it.
+class PulledSource final : public camera::FrameSource {
+  public:
+    Result<camera::FramePtr> grab(std::chrono::milliseconds) override {
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+        return makeError(ErrorCategory::Timeout, "pulled source: nothing yet");
+    }
+    std::string describe() const override { return "pulled source"; }
+    std::optional<double> nominalFps() const override { return 30.0; }
+};
+
+int threadsOfThisProcess() {
+    int n = 0;
+    for ([[maybe_unused]] const auto& task : std::filesystem::directory_iterator("/proc/self/task"))
+        ++n;
+    return n;
+}
+
+Devices devicesWith(std::unique_ptr<camera::FrameSource> source) {
+    Devices devices;
+    devices.camera = std::move(source);
+    devices.coils = std::make_unique<CountingCoils>();
+    devices.coils_simulated = true;  // no frame watchdog: the test sets the pace
+    devices.image_to_lab = ImageToLab(0.345, 48);
+    return devices;
+}
+
+// Threads that start() adds for a source.
+int threadsStartedFor(std::unique_ptr<camera::FrameSource> source) {
+    PipelineSettings settings;
+    settings.loop.realtime_priority = false;
+    ClosedLoop loop(devicesWith(std::move(source)), settings);
+    const int before = threadsOfThisProcess();
+    loop.start();
+    const int after = threadsOfThisProcess();
+    loop.stop();
+    return after - before;
+}
+
+// Issue 14.3: a push source's frame reaches the loop through one slot and no thread between.
+TEST(ClosedLoopWithAPushSource, EachFrameReachesTheLoopThroughTheOneSlotItWasPublishedInto) {
+    auto source = std::make_unique<PushingSource>();
+    PushingSource* pushing = source.get();
+    PipelineSettings settings;
+    settings.loop.realtime_priority = false;
+    ClosedLoop loop(devicesWith(std::move(source)), settings);
+    loop.start();
+    ASSERT_TRUE(pushing->slot()) << "the loop did not attach its slot";
+    constexpr int kFrames = 10;
+    for (int k = 1; k <= kFrames; ++k) {
+        const camera::FramePtr published = pushing->push(static_cast<std::uint64_t>(k));
+        std::shared_ptr<const LoopSnapshot> s;
+        const SteadyTime give_up = SteadyClock::now() + std::chrono::seconds(10);
+        while (SteadyClock::now() < give_up &&
+               !(s && s->statistics.frames_processed >= static_cast<std::uint64_t>(k))) {
+            std::this_thread::sleep_for(std::chrono::milliseconds(2));
+            s = loop.latestSnapshot();
+        }
+        ASSERT_TRUE(s && s->statistics.frames_processed == static_cast<std::uint64_t>(k))
+            << "frame " << k << " was not processed";
+        EXPECT_EQ(s->frame.get(), published.get()) << "frame " << k << " is not the one pushed";
+    }
+    loop.stop();
+    // One hand-over a frame, into the slot the loop reads; nobody grabbed the source.
+    EXPECT_EQ(pushing->slot()->published(), static_cast<std::uint64_t>(kFrames));
+    EXPECT_EQ(pushing->slot()->dropped(), 0u);
+    EXPECT_EQ(pushing->grabs.load(), 0);
+}
+
+TEST(ClosedLoopWithAPushSource, NoCaptureThreadStandsBetweenTheCameraAndTheLoop) {
+    const int for_pulled = threadsStartedFor(std::make_unique<PulledSource>());
+    const int for_pushed = threadsStartedFor(std::make_unique<PushingSource>());
+    EXPECT_EQ(for_pulled, 2) << "a loop thread and a capture thread";
+    EXPECT_EQ(for_pushed, 1) << "the loop thread only";
 }
 
 // Commands reach the loop through a bounded queue (issue 14.5): nobody drains a loop that has

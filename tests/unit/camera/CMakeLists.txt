@@ -3,6 +3,7 @@ microsteer_add_gtest(microsteer_camera_tests
     FrameIdUnwrapperTest.cpp
     HardwareClockMapperTest.cpp
     LatestFrameSlotTest.cpp
+    PushFrameTargetTest.cpp
     FileSourcesTest.cpp
     ImageSequenceFifoTest.cpp
     OpenCameraSourceTest.cpp
@@ -11,4 +12,5 @@ microsteer_add_gtest(microsteer_camera_tests
   LIBS microsteer_camera
   LABELS unit
   TIMEOUT 60)
-target_include_directories(microsteer_camera_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_include_directories(microsteer_camera_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests
+  ${PROJECT_SOURCE_DIR}/src/camera)

@@ -144,6 +144,41 @@ TEST(GenicamSource, SlowConsumerGetsTheNewestFrameAndDropsAreCounted) {
     EXPECT_GE(cam->droppedFrames(), skipped);
 }
 
+// A push source: attached to a consumer's slot (the loop's), its capture thread publishes
+// there directly; the source's own slot, and its grab(), are out of the way.
+TEST(GenicamSource, AnAttachedCameraPublishesStraightIntoTheConsumersSlot) {
+    GenicamSettings settings;
+    settings.roi = GenicamRoi{0, 0, 64, 64};
+    settings.frame_rate_fps = 200.0;
+    auto cam = openFake(settings);
+    ASSERT_TRUE(cam);
+    auto slot = std::make_shared<LatestFrameSlot>();
+    ASSERT_TRUE(cam->attach(slot));
+    FramePtr previous;
+    for (int i = 0; i < 20; ++i) {
+        const LatestFrameSlot::Taken taken = slot->take(milliseconds(3000));
+        ASSERT_TRUE(taken.frame) << "frame " << i;
+        EXPECT_EQ(taken.frame->image.size(), cv::Size(64, 64));
+        EXPECT_GE(taken.available_at, taken.frame->arrival_time);
+        if (previous) {
+            EXPECT_GT(taken.frame->sequence, previous->sequence);
+        }
+        previous = taken.frame;
+    }
+    EXPECT_GE(slot->published(), 20u);
+    // A slow consumer: frames replaced untaken are counted by the consumer's slot, not again
+    // by the source.
+    const std::uint64_t source_drops = cam->droppedFrames() - cam->incompleteOrMissedFrames();
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+    while (slot->dropped() < 3 && std::chrono::steady_clock::now() < deadline)
+        std::this_thread::sleep_for(milliseconds(5));
+    ASSERT_GE(slot->dropped(), 3u) << "the fake camera stopped";
+    EXPECT_EQ(cam->droppedFrames() - cam->incompleteOrMissedFrames(), source_drops);
+    // grab() still answers, from the same slot.
+    auto grabbed = cam->grab(milliseconds(3000));
+    ASSERT_TRUE(grabbed.ok()) << grabbed.error().message;
+}
+
 TEST(GenicamSource, UnknownFeatureNamesIt) {
     auto cam = openFake();
     ASSERT_TRUE(cam);

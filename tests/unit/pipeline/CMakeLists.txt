@@ -4,7 +4,6 @@ microsteer_add_gtest(microsteer_pipeline_tests
     FrameRateMeterTest.cpp
     LatencyWindowTest.cpp
     SessionTimingTest.cpp
-    LatestFrameSlotTest.cpp
     SpscRingTest.cpp
     LoopCoreSafetyTest.cpp
     LoopCoreSearchRegionTest.cpp

@@ -12,6 +12,7 @@
 #include <chrono>
 #include <optional>
 
+#include "microsteer/camera/LatestFrameSlot.h"
 #include "microsteer/pipeline/FieldCommanderFactory.h"
 #include "microsteer/pipeline/LoopCore.h"
 #include "microsteer/pipeline/LoopSnapshot.h"
@@ -106,6 +107,31 @@ TEST(LoopNoAllocation, TakingCommandsFromTheInboxAllocatesNothingOnTheLoopSide) 
     EXPECT_EQ(taken, 200u);
     EXPECT_EQ(allocations, 0);
     EXPECT_TRUE(core.armed());  // the commands really ran: the last one armed
+}
+
+// The frame hand-over (issue 14.3): publishing into the loop's slot (a camera's thread, or the
+// capture thread) and taking out of it (the loop thread) allocate nothing, replaced frames
+// included; frames move as shared pointers.
+TEST(LoopNoAllocation, HandingFramesOverThroughTheSlotAllocatesNothing) {
+    camera::LatestFrameSlot slot;
+    std::vector<camera::FramePtr> frames;
+    for (int i = 0; i < 3; ++i)
+        frames.push_back(std::make_shared<camera::Frame>());
+    long allocations = 0;
+    std::uint64_t taken = 0;
+    for (int round = 0; round < 100; ++round) {
+        const long before = test::allocationsSoFar();
+        slot.publish(frames[0], SteadyClock::now());
+        slot.publish(frames[1], SteadyClock::now());  // replaces the untaken one: a drop
+        taken += slot.take(std::chrono::milliseconds(0)).frame ? 1 : 0;
+        slot.publish(frames[2], SteadyClock::now());
+        taken += slot.take(std::chrono::milliseconds(10)).frame ? 1 : 0;
+        taken += slot.take(std::chrono::milliseconds(0)).frame ? 1 : 0;  // empty: times out
+        allocations += test::allocationsSoFar() - before;
+    }
+    EXPECT_EQ(taken, 200u);
+    EXPECT_EQ(slot.dropped(), 100u);
+    EXPECT_EQ(allocations, 0);
 }
 
 }  // namespace

@@ -99,26 +99,6 @@ TEST(ReplaySource, PastTheEndOfTheTelemetryTimesComeFromTheVideo) {
     }
 }
 
-TEST(ReplaySource, PacedReplayHandsFramesOutAtTheRecordedPace) {
-    test::TempFolder dir("replay-paced");
-    recordRaw(dir.path(), 10, VideoFormat::Mjpeg);
-    auto src = openReplaySource(dir.path() / "run", ReplayOptions{.paced = true});
-    ASSERT_TRUE(src) << src.error().message;
-    const auto t0 = SteadyClock::now();
-    for (int got = 0; got < 10;) {
-        auto f = (*src)->grab(std::chrono::milliseconds(20));
-        if (!f) {
-            ASSERT_EQ(f.error().category, ErrorCategory::Timeout) << f.error().message;
-            continue;  // not due yet: the same frame comes with a later call
-        }
-        EXPECT_EQ((**f).sequence, static_cast<std::uint64_t>(100 + 2 * got));
-        ++got;
-    }
-    // Ten frames 0.04 s apart: the last one 0.36 s after the first, never sooner (a loaded
-    // machine can only make it later).
-    EXPECT_GE(toSeconds(SteadyClock::now() - t0), 0.36 - 0.002);
-}
-
 // What recordings made before the Matroska writer look like: an AVI from OpenCV's Motion-JPEG
 // writer (grey frames stored as BGR), no index after a crash, one telemetry row per video
 // frame and no video_written column.

@@ -2,8 +2,9 @@
 // A GenICam camera (USB3 Vision / GigE Vision) through Aravis 0.8, or Aravis's simulated
 // camera. Settings go through GenICam features and every setter returns the value the camera
 // actually took. A capture thread pops buffers from a small pool, copies the pixels once into
-// the Frame and re-queues the buffer; only the newest frame is kept for grab(), and replaced
-// frames, incomplete buffers and gaps in the camera's frame IDs count as drops.
+// the Frame and re-queues the buffer; only the newest frame is kept for grab() (or, once a
+// consumer has attached its slot, published straight into that slot), and replaced frames,
+// incomplete buffers and gaps in the camera's frame IDs count as drops.
 //
 // Frame::sequence is the camera's frame ID (unwrapped) counted from the first frame, so a gap
 // in it is a frame the camera made and we did not deliver. Frame::capture_time is the
@@ -35,6 +36,8 @@ class GenicamSource final : public FrameSource {
     std::string describe() const override;
     std::optional<double> nominalFps() const override;
     std::uint64_t droppedFrames() const override;
+    // The capture thread then publishes straight into `slot`.
+    bool attach(const std::shared_ptr<LatestFrameSlot>& slot) override;
 
     // Each returns the value read back from the camera, or an error naming the feature and its
     // range. ROI, binning and pixel format change the payload: streaming restarts around them.

@@ -6,10 +6,12 @@
 // object) and closes in its destructor.
 
 #include <chrono>
+#include <memory>
 #include <optional>
 #include <string>
 
 #include "microsteer/camera/Frame.h"
+#include "microsteer/camera/LatestFrameSlot.h"
 #include "microsteer/core/Result.h"
 
 namespace microsteer::camera {
@@ -23,6 +25,17 @@ class FrameSource {
     // Waits at most `timeout` for the next frame. Errors: Timeout (nothing yet), EndOfStream
     // (a file or sequence is finished: not a failure), Disconnected (camera lost), Fatal.
     virtual Result<FramePtr> grab(std::chrono::milliseconds timeout) = 0;
+
+    // A push source (a camera whose own acquisition thread receives the frames) publishes every
+    // later frame straight into `slot`, the one its consumer waits on, and returns true; what it
+    // had received and nobody took (a frame, the end of the stream) moves there too. Its
+    // consumer then takes frames from the slot instead of calling grab(): no second thread and
+    // no second slot in between. A pull source returns false: its consumer grabs it on a
+    // thread of its own (ClosedLoop's capture thread), which publishes into the slot.
+    virtual bool attach(const std::shared_ptr<LatestFrameSlot>& slot) {
+        (void)slot;
+        return false;
+    }
 
     // A one-line description naming the source, e.g. "video file run.avi (640x480, 30 fps)".
     virtual std::string describe() const = 0;

@@ -2,7 +2,9 @@
 // Replays a raw recording as a frame source, so a session can be re-tracked offline with
 // other settings: the frames from <stem>-raw.<mkv|mp4|avi>, their sequence numbers and source
 // times from <stem>-telemetry.csv (the rows whose video was written), grey or colour as
-// recorded. Reads today's Matroska and MP4 recordings and the AVI files of older ones.
+// recorded. Reads today's Matroska and MP4 recordings and the AVI files of older ones. Frames
+// come as fast as they are grabbed; the pipeline plays a replay at its recorded pace when asked
+// to (its PacedFrameSource, which paces every recorded source, once).
 
 #include <filesystem>
 #include <memory>
@@ -16,16 +18,10 @@ namespace microsteer::record {
 
 class VideoFileReader;
 
-struct ReplayOptions {
-    // true: frames are handed out at the recorded pace (for the GUI); false: as fast as grabbed.
-    bool paced{false};
-};
-
 class ReplaySource : public camera::FrameSource {
   public:
     // `path`: the raw video, the sidecar (.json) or the common stem of a recording.
-    static Result<std::unique_ptr<ReplaySource>> open(const std::filesystem::path& path,
-                                                      ReplayOptions options = {});
+    static Result<std::unique_ptr<ReplaySource>> open(const std::filesystem::path& path);
     ~ReplaySource() override;
 
     Result<camera::FramePtr> grab(std::chrono::milliseconds timeout) override;
@@ -40,8 +36,7 @@ class ReplaySource : public camera::FrameSource {
         double t_s{0.0};
     };
     ReplaySource(std::unique_ptr<VideoFileReader> reader, std::filesystem::path video,
-                 std::vector<Timing> timing, double fps, std::size_t frame_count,
-                 ReplayOptions options);
+                 std::vector<Timing> timing, double fps, std::size_t frame_count);
 
   private:
     Timing timingOf(std::size_t index, double pts_s);
@@ -51,17 +46,11 @@ class ReplaySource : public camera::FrameSource {
     std::vector<Timing> timing_;
     double fps_;
     std::size_t frame_count_;
-    ReplayOptions options_;
     std::size_t next_{0};
     std::optional<double> last_row_pts_s_;
-    // Decoded but not yet due (paced replay).
-    std::shared_ptr<camera::Frame> pending_;
-    std::optional<SteadyTime> started_;
-    double first_t_s_{0.0};
 };
 
 // The "replay:PATH" camera spec.
-Result<std::unique_ptr<camera::FrameSource>> openReplaySource(const std::filesystem::path& path,
-                                                              ReplayOptions options = {});
+Result<std::unique_ptr<camera::FrameSource>> openReplaySource(const std::filesystem::path& path);
 
 }  // namespace microsteer::record
