@@ -197,132 +197,173 @@ void logLine(Micros at, const std::string& text) {
     std::fflush(stdout);
 }
 
-}  // namespace
+// The pseudo-terminal the host opens as its "device": the master is ours, the slave path is
+// what we print.
+struct Pty {
+    int master{-1};
+    int slave{-1};
+    std::string slave_path;
+};
 
-int main(int argc, char** argv) {
-    const Options opt = parse(argc, argv);
-
-    const int master = ::posix_openpt(O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
-    if (master < 0 || ::grantpt(master) != 0 || ::unlockpt(master) != 0) {
+std::optional<Pty> openRawPty() {
+    Pty pty;
+    pty.master = ::posix_openpt(O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
+    if (pty.master < 0 || ::grantpt(pty.master) != 0 || ::unlockpt(pty.master) != 0) {
         std::fprintf(stderr, "microsteer-amp-emulator: cannot create a pseudo-terminal: %s\n",
                      std::strerror(errno));
-        return 1;
+        return std::nullopt;
     }
     std::array<char, 128> name{};
-    if (::ptsname_r(master, name.data(), name.size()) != 0) {
+    if (::ptsname_r(pty.master, name.data(), name.size()) != 0) {
         std::fprintf(stderr, "microsteer-amp-emulator: ptsname: %s\n", std::strerror(errno));
-        return 1;
+        return std::nullopt;
     }
+    pty.slave_path = name.data();
     // Holding the slave open keeps the master readable while no host is attached (otherwise
     // reads fail with EIO between hosts), and lets us put the line in raw mode before anyone
     // opens it.
-    const int slave = ::open(name.data(), O_RDWR | O_NOCTTY | O_CLOEXEC);
-    if (slave < 0) {
+    pty.slave = ::open(name.data(), O_RDWR | O_NOCTTY | O_CLOEXEC);
+    if (pty.slave < 0) {
         std::fprintf(stderr, "microsteer-amp-emulator: cannot open %s: %s\n", name.data(),
                      std::strerror(errno));
-        return 1;
+        return std::nullopt;
     }
     termios tio{};
-    ::tcgetattr(slave, &tio);
+    ::tcgetattr(pty.slave, &tio);
     ::cfmakeraw(&tio);
-    ::tcsetattr(slave, TCSANOW, &tio);
+    ::tcsetattr(pty.slave, TCSANOW, &tio);
+    return pty;
+}
 
+void stopOnSignals() {
     struct sigaction sa {};
     sa.sa_handler = onSignal;
     ::sigaction(SIGINT, &sa, nullptr);
     ::sigaction(SIGTERM, &sa, nullptr);
     std::signal(SIGPIPE, SIG_IGN);
+}
 
-    std::printf("%s\n", name.data());
-    std::fflush(stdout);
+std::string describeProtocol(amplifier::AmplifierProtocol protocol) {
+    switch (protocol) {
+        case amplifier::AmplifierProtocol::V1:
+            return "protocol v1, watchdog 200 ms";
+        case amplifier::AmplifierProtocol::SerialTransfer:
+            return "SerialTransfer, the main_new_arduino firmware (17 floats, duty cycles, "
+                   "a status every 20 ms), no watchdog";
+        case amplifier::AmplifierProtocol::SerialTransferMain2:
+            return "SerialTransfer, the main2 firmware (10 floats, field slots, no replies), "
+                   "no watchdog";
+    }
+    return "?";
+}
 
-    amplifier::AmplifierCore amp(opt.config);
-    if (opt.drop_every)
-        amp.setDropEvery(opt.drop_every);
+// The amplifier on the master side of the pty, with the faults the options inject, until a
+// signal or an injected disconnect.
+class EmulatedAmplifier {
+  public:
+    EmulatedAmplifier(const Options& options, int master)
+        : opt_(options)
+        , master_(master)
+        , amp_(options.config)
+        , rng_(options.config.seed ^ 0x9E3779B97F4A7C15ull) {
+        if (opt_.drop_every)
+            amp_.setDropEvery(opt_.drop_every);
+        if (!opt_.faults_from_arm)
+            startFaultClock(Micros{0});
+    }
+
+    // Seconds since start on the emulator's own steady clock.
+    Micros now() const {
+        return std::chrono::duration_cast<Micros>(std::chrono::steady_clock::now() - start_);
+    }
+
+    void serve() {
+        while (!g_stop) {
+            const Micros t = now();
+            if (!fault_origin_ && amp_.armed()) {
+                startFaultClock(t);
+                logLine(t, "fault clock started at the first ARM");
+            }
+            if (due(opt_.disconnect_after_s, t)) {
+                logLine(t, "disconnected: closing the pseudo-terminal (fault injection)");
+                return;
+            }
+            if (!stalled_ && due(opt_.stall_after_s, t)) {
+                stalled_ = true;
+                logLine(t, "stalled: no more reading, answering or ticking (fault injection)");
+            }
+            pollfd p{master_, POLLIN, 0};
+            const int r = ::poll(&p, 1, 1);
+            if (stalled_)
+                continue;
+            if (r > 0 && (p.revents & POLLIN))
+                receive();
+            amp_.tick(now());
+            send(amp_.takeOutput());
+            for (const auto& e : amp_.takeEvents())
+                logLine(e.at, e.text);
+        }
+    }
+
+  private:
     // Where the fault times count from: the start, or the first ARM once it comes.
-    std::optional<Micros> fault_origin;
-    const auto startFaultClock = [&](Micros origin) {
-        fault_origin = origin;
-        if (opt.overcurrent_at_s)
-            amp.injectOvercurrentAt(origin + micros(*opt.overcurrent_at_s), 0);
-        if (opt.open_coil_at_s)
-            amp.injectOpenCoilAt(origin + micros(*opt.open_coil_at_s), 0);
-    };
-    if (!opt.faults_from_arm)
-        startFaultClock(Micros{0});
-    std::mt19937_64 rng(opt.config.seed ^ 0x9E3779B97F4A7C15ull);
-    std::uniform_real_distribution<double> uniform(0.0, 1.0);
-    std::uniform_int_distribution<int> bitpick(0, 7);
-
-    const auto start = std::chrono::steady_clock::now();
-    auto now = [&] {
-        return std::chrono::duration_cast<Micros>(std::chrono::steady_clock::now() - start);
-    };
-    const auto describeProtocol = [&]() -> std::string {
-        switch (opt.config.protocol) {
-            case amplifier::AmplifierProtocol::V1:
-                return "protocol v1, watchdog 200 ms";
-            case amplifier::AmplifierProtocol::SerialTransfer:
-                return "SerialTransfer, the main_new_arduino firmware (17 floats, duty cycles, "
-                       "a status every 20 ms), no watchdog";
-            case amplifier::AmplifierProtocol::SerialTransferMain2:
-                return "SerialTransfer, the main2 firmware (10 floats, field slots, no replies), "
-                       "no watchdog";
-        }
-        return "?";
-    };
-    logLine(now(), "ready: " + describeProtocol() + " on " + name.data());
-
-    bool stalled = false;
-    std::uint64_t dropped_out = 0;
-    std::array<std::uint8_t, 4096> buf{};
-    int rc = 0;
-    while (!g_stop) {
-        const Micros t = now();
-        if (!fault_origin && amp.armed()) {
-            startFaultClock(t);
-            logLine(t, "fault clock started at the first ARM");
-        }
-        const auto due = [&](const std::optional<double>& after_s) {
-            return fault_origin && after_s && t >= *fault_origin + micros(*after_s);
-        };
-        if (due(opt.disconnect_after_s)) {
-            logLine(t, "disconnected: closing the pseudo-terminal (fault injection)");
-            break;
-        }
-        if (!stalled && due(opt.stall_after_s)) {
-            stalled = true;
-            logLine(t, "stalled: no more reading, answering or ticking (fault injection)");
-        }
-        pollfd p{master, POLLIN, 0};
-        const int r = ::poll(&p, 1, 1);
-        if (stalled)
-            continue;
-        if (r > 0 && (p.revents & POLLIN)) {
-            const ssize_t n = ::read(master, buf.data(), buf.size());
-            if (n > 0)
-                amp.receive(std::span(buf.data(), static_cast<std::size_t>(n)), now());
-        }
-        amp.tick(now());
-        std::vector<std::uint8_t> out = amp.takeOutput();
-        if (opt.corrupt_rate > 0.0) {
+    void startFaultClock(Micros origin) {
+        fault_origin_ = origin;
+        if (opt_.overcurrent_at_s)
+            amp_.injectOvercurrentAt(origin + micros(*opt_.overcurrent_at_s), 0);
+        if (opt_.open_coil_at_s)
+            amp_.injectOpenCoilAt(origin + micros(*opt_.open_coil_at_s), 0);
+    }
+    bool due(const std::optional<double>& after_s, Micros t) const {
+        return fault_origin_ && after_s && t >= *fault_origin_ + micros(*after_s);
+    }
+    void receive() {
+        const ssize_t n = ::read(master_, buf_.data(), buf_.size());
+        if (n > 0)
+            amp_.receive(std::span(buf_.data(), static_cast<std::size_t>(n)), now());
+    }
+    void send(std::vector<std::uint8_t> out) {
+        if (opt_.corrupt_rate > 0.0) {
             for (auto& b : out) {
-                if (uniform(rng) < opt.corrupt_rate)
-                    b ^= static_cast<std::uint8_t>(1u << bitpick(rng));
+                if (uniform_(rng_) < opt_.corrupt_rate)
+                    b ^= static_cast<std::uint8_t>(1u << bitpick_(rng_));
             }
         }
-        if (!out.empty()) {
-            const ssize_t w = ::write(master, out.data(), out.size());
-            if (w < static_cast<ssize_t>(out.size()))
-                ++dropped_out;  // host not reading: drop
-        }
-        for (const auto& e : amp.takeEvents())
-            logLine(e.at, e.text);
+        // A host that is not reading loses what does not fit.
+        if (!out.empty())
+            (void)::write(master_, out.data(), out.size());
     }
+
+    const Options& opt_;
+    const int master_;
+    amplifier::AmplifierCore amp_;
+    std::optional<Micros> fault_origin_;
+    bool stalled_{false};
+    std::mt19937_64 rng_;
+    std::uniform_real_distribution<double> uniform_{0.0, 1.0};
+    std::uniform_int_distribution<int> bitpick_{0, 7};
+    std::array<std::uint8_t, 4096> buf_{};
+    const std::chrono::steady_clock::time_point start_{std::chrono::steady_clock::now()};
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    const Options opt = parse(argc, argv);
+    const std::optional<Pty> pty = openRawPty();
+    if (!pty)
+        return 1;
+    stopOnSignals();
+    std::printf("%s\n", pty->slave_path.c_str());
+    std::fflush(stdout);
+
+    EmulatedAmplifier amplifier(opt, pty->master);
+    logLine(amplifier.now(),
+            "ready: " + describeProtocol(opt.config.protocol) + " on " + pty->slave_path);
+    amplifier.serve();
     if (g_stop)
-        logLine(now(), "exiting on signal: every coil zeroed");
-    (void)dropped_out;
-    ::close(slave);
-    ::close(master);
-    return rc;
+        logLine(amplifier.now(), "exiting on signal: every coil zeroed");
+    ::close(pty->slave);
+    ::close(pty->master);
+    return 0;
 }

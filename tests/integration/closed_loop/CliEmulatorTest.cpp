@@ -10,22 +10,14 @@
 #include <string>
 #include <vector>
 
-#include "ChildProcess.h"
+#include "support/ChildProcess.h"
+#include "support/EmulatorOnPty.h"
 
 namespace {
 
 using namespace std::chrono_literals;
 using microsteer::testing::ChildProcess;
-
-struct Emulator {
-    ChildProcess process;
-    std::string pty;
-    explicit Emulator(std::vector<std::string> args = {})
-        : process(MICROSTEER_EMULATOR_EXE, std::move(args)) {
-        if (process.waitForLine("/dev/", 10s))
-            pty = process.lines().front();
-    }
-};
+using microsteer::testing::EmulatorOnPty;
 
 std::string allLines(const ChildProcess& p) {
     std::string text;
@@ -35,10 +27,9 @@ std::string allLines(const ChildProcess& p) {
 }
 
 TEST(CliWithEmulator, SteersThroughTheAmplifierAndLeavesItAtZero) {
-    Emulator emu;
-    ASSERT_FALSE(emu.pty.empty()) << "the emulator printed no pty path";
+    EmulatorOnPty emu;
     ChildProcess cli(MICROSTEER_CLI_PATH,
-                     {"run", "--coils", "tty:" + emu.pty, "--frames", "120", "--seed", "8",
+                     {"run", "--coils", emu.coilSpec(), "--frames", "120", "--seed", "8",
                       "--select", "639.5,511.5", "--target", "260.7,176.4", "--arm"});
     const std::optional<int> status = cli.wait(60s);
     ASSERT_TRUE(status) << "the CLI did not finish";
@@ -48,24 +39,23 @@ TEST(CliWithEmulator, SteersThroughTheAmplifierAndLeavesItAtZero) {
     EXPECT_EQ(*status, 0) << output;
     EXPECT_NE(output.find("amplifier"), std::string::npos) << output;
     EXPECT_NE(output.find("field: on"), std::string::npos) << output;
-    EXPECT_TRUE(emu.process.waitForLine("armed", 1s));
-    EXPECT_TRUE(emu.process.waitForLine("energised", 1s));
-    EXPECT_TRUE(emu.process.waitForLine("every coil at zero", 5s));
+    EXPECT_TRUE(emu.process().waitForLine("armed", 1s));
+    EXPECT_TRUE(emu.process().waitForLine("energised", 1s));
+    EXPECT_TRUE(emu.process().waitForLine("every coil at zero", 5s));
 }
 
 TEST(CliWithEmulator, CtrlCZeroesTheCoilsBeforeExiting) {
-    Emulator emu;
-    ASSERT_FALSE(emu.pty.empty());
+    EmulatorOnPty emu;
     ChildProcess cli(MICROSTEER_CLI_PATH,
-                     {"run", "--coils", "tty:" + emu.pty, "--realtime", "--duration", "60",
+                     {"run", "--coils", emu.coilSpec(), "--realtime", "--duration", "60",
                       "--select", "639.5,511.5", "--target", "260.7,176.4", "--arm"});
-    ASSERT_TRUE(emu.process.waitForLine("energised", 20s)) << "the coils were never energised";
-    const std::size_t before = emu.process.lineCount();
+    ASSERT_TRUE(emu.process().waitForLine("energised", 20s)) << "the coils were never energised";
+    const std::size_t before = emu.process().lineCount();
     cli.signal(SIGINT);
     const std::optional<int> status = cli.wait(10s);
     ASSERT_TRUE(status) << "the CLI did not stop on SIGINT";
     EXPECT_EQ(*status, 0);
-    EXPECT_TRUE(emu.process.waitForLine("every coil at zero", 5s, before))
+    EXPECT_TRUE(emu.process().waitForLine("every coil at zero", 5s, before))
         << "the amplifier was not zeroed after SIGINT";
 }
 
@@ -76,10 +66,9 @@ class CliWithLabFirmware : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(CliWithLabFirmware, SteersThroughItAndLeavesItAtZero) {
     const std::string protocol = GetParam();
-    Emulator emu({"--protocol", protocol});
-    ASSERT_FALSE(emu.pty.empty());
-    ChildProcess cli(MICROSTEER_CLI_PATH, {"run", "--coils", "tty:" + emu.pty, "--protocol",
-                                           protocol, "--frames", "120", "--seed", "8", "--select",
+    EmulatorOnPty emu({"--protocol", protocol});
+    ChildProcess cli(MICROSTEER_CLI_PATH, {"run", "--coils", emu.coilSpec(), "--protocol", protocol,
+                                           "--frames", "120", "--seed", "8", "--select",
                                            "639.5,511.5", "--target", "260.7,176.4", "--arm"});
     const std::optional<int> status = cli.wait(60s);
     ASSERT_TRUE(status) << "the CLI did not finish";
@@ -90,8 +79,8 @@ TEST_P(CliWithLabFirmware, SteersThroughItAndLeavesItAtZero) {
     const bool main2 = protocol == "serialtransfer-main2";
     EXPECT_EQ(output.find("nothing the coils do is confirmed") != std::string::npos, main2)
         << output;
-    EXPECT_TRUE(emu.process.waitForLine("energised", 1s)) << allLines(emu.process);
-    EXPECT_TRUE(emu.process.waitForLine("every coil at zero", 5s)) << allLines(emu.process);
+    EXPECT_TRUE(emu.process().waitForLine("energised", 1s)) << emu.allLines();
+    EXPECT_TRUE(emu.process().waitForLine("every coil at zero", 5s)) << emu.allLines();
 }
 
 INSTANTIATE_TEST_SUITE_P(BothFirmware, CliWithLabFirmware,
@@ -105,10 +94,9 @@ INSTANTIATE_TEST_SUITE_P(BothFirmware, CliWithLabFirmware,
 // Issue 18.3: an amplifier whose own limit (HELLO) is below the configured 2 A is limited to
 // it by the loop's limiter; before, the first command above 0.5 A faulted the run.
 TEST(CliWithEmulator, AnAmplifierWithASmallerLimitIsLimitedNotFaulted) {
-    Emulator emu({"--max-current", "0.5"});
-    ASSERT_FALSE(emu.pty.empty());
+    EmulatorOnPty emu({"--max-current", "0.5"});
     ChildProcess cli(MICROSTEER_CLI_PATH,
-                     {"run", "--coils", "tty:" + emu.pty, "--frames", "120", "--seed", "8",
+                     {"run", "--coils", emu.coilSpec(), "--frames", "120", "--seed", "8",
                       "--select", "639.5,511.5", "--target", "260.7,176.4", "--arm"});
     const std::optional<int> status = cli.wait(60s);
     ASSERT_TRUE(status) << "the CLI did not finish";
@@ -116,22 +104,21 @@ TEST(CliWithEmulator, AnAmplifierWithASmallerLimitIsLimitedNotFaulted) {
     EXPECT_EQ(*status, 0) << output;
     EXPECT_NE(output.find("field: on"), std::string::npos) << output;
     EXPECT_EQ(output.find("coil fault"), std::string::npos) << output;
-    EXPECT_TRUE(emu.process.waitForLine("energised", 1s)) << allLines(emu.process);
+    EXPECT_TRUE(emu.process().waitForLine("energised", 1s)) << emu.allLines();
 }
 
 // A HELLO of 0 A makes no sense: the CLI refuses the amplifier before arming, and says why.
 TEST(CliWithEmulator, ANonsensicalHelloRefusesTheAmplifier) {
-    Emulator emu({"--hello-max-current-mA", "0"});
-    ASSERT_FALSE(emu.pty.empty());
+    EmulatorOnPty emu({"--hello-max-current-mA", "0"});
     ChildProcess cli("/bin/sh", {"-c", std::string(MICROSTEER_CLI_PATH) + " run --coils tty:" +
-                                           emu.pty + " --frames 30 --arm 2>&1"});
+                                           emu.ttyPath() + " --frames 30 --arm 2>&1"});
     const std::optional<int> status = cli.wait(60s);
     ASSERT_TRUE(status) << "the CLI did not finish";
     const std::string output = allLines(cli);
     EXPECT_NE(*status, 0) << output;
     EXPECT_NE(output.find("refusing the amplifier 'microsteer-emu'"), std::string::npos) << output;
     EXPECT_NE(output.find("0 mA on coil 1"), std::string::npos) << output;
-    EXPECT_FALSE(emu.process.waitForLine("armed", 500ms)) << allLines(emu.process);
+    EXPECT_FALSE(emu.process().waitForLine("armed", 500ms)) << emu.allLines();
 }
 
 // Issue 18.5: a run that ends on a fault says so on stderr, with its time and the flags in
@@ -153,11 +140,10 @@ bool containsAny(const std::string& text, const std::vector<std::string>& needle
 class CliFaultExit : public ::testing::TestWithParam<InjectedFault> {};
 
 TEST_P(CliFaultExit, TheRunEndsWithTheFaultOnStderrAndStatus3) {
-    Emulator emu(GetParam().emulator_args);
-    ASSERT_FALSE(emu.pty.empty());
+    EmulatorOnPty emu(GetParam().emulator_args);
     // Far more frames than the run can take before the fault (1 s after it armed).
     ChildProcess cli(MICROSTEER_CLI_PATH,
-                     {"run", "--coils", "tty:" + emu.pty, "--frames", "1000000", "--seed", "8",
+                     {"run", "--coils", emu.coilSpec(), "--frames", "1000000", "--seed", "8",
                       "--select", "639.5,511.5", "--target", "260.7,176.4", "--arm"},
                      ChildProcess::Stderr::IntoLines);
     const std::optional<int> status = cli.wait(60s);

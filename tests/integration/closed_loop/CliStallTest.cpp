@@ -25,13 +25,15 @@
 #include <string>
 #include <vector>
 
-#include "ChildProcess.h"
 #include "microsteer/sim/SimulatedRig.h"
+#include "support/ChildProcess.h"
+#include "support/EmulatorOnPty.h"
 
 namespace {
 
 using namespace std::chrono_literals;
 using microsteer::testing::ChildProcess;
+using microsteer::testing::EmulatorOnPty;
 using Clock = std::chrono::steady_clock;
 namespace fs = std::filesystem;
 
@@ -114,15 +116,6 @@ class OpenWatch {
     int fd_;
 };
 
-struct Emulator {
-    ChildProcess process{MICROSTEER_EMULATOR_EXE, {}};
-    std::string pty;
-    Emulator() {
-        if (process.waitForLine("/dev/", 10s))
-            pty = process.lines().front();
-    }
-};
-
 std::string joined(const ChildProcess& p) {
     std::string out;
     for (const std::string& line : p.lines())
@@ -144,8 +137,7 @@ Clock::time_point loopAtThePipe(const OpenWatch& watch, Clock::time_point replac
 // Steers on the sequence through the emulator, stalls it at image `fifo_at`, and checks that
 // the coils go to zero and the run ends on the fault.
 void stallWhileArmed(const ImageSequence& images, int fifo_at, std::vector<std::string> extra) {
-    Emulator emu;
-    ASSERT_FALSE(emu.pty.empty()) << "the emulator printed no pty path";
+    EmulatorOnPty emu;
     std::vector<std::string> args{"run",
                                   "--source",
                                   images.spec,
@@ -154,7 +146,7 @@ void stallWhileArmed(const ImageSequence& images, int fifo_at, std::vector<std::
                                   "--um-per-px",
                                   "0.345",
                                   "--coils",
-                                  "tty:" + emu.pty,
+                                  emu.coilSpec(),
                                   "--select",
                                   images.select_px,
                                   "--target",
@@ -164,20 +156,20 @@ void stallWhileArmed(const ImageSequence& images, int fifo_at, std::vector<std::
                                   "100000"};
     args.insert(args.end(), extra.begin(), extra.end());
     ChildProcess cli(MICROSTEER_CLI_PATH, args, ChildProcess::Stderr::IntoLines);
-    ASSERT_TRUE(emu.process.waitForLine("energised", 30s)) << "the coils were never energised:\n"
-                                                           << joined(cli);
+    ASSERT_TRUE(emu.process().waitForLine("energised", 30s)) << "the coils were never energised:\n"
+                                                             << joined(cli);
 
-    const std::size_t energised_line = emu.process.lineCount();
+    const std::size_t energised_line = emu.process().lineCount();
 
     images.replaceByFifo(fifo_at);
     const Clock::time_point replaced_at = Clock::now();
     const OpenWatch watch(images.image(fifo_at));
     const Clock::time_point stalled_at = loopAtThePipe(watch, replaced_at);
 
-    const auto zero = emu.process.waitForLine("every coil at zero", 10s, energised_line);
+    const auto zero = emu.process().waitForLine("every coil at zero", 10s, energised_line);
     const Clock::time_point zero_at = Clock::now();
     ASSERT_TRUE(zero) << "the coils stayed energised after the camera stalled:\n"
-                      << joined(cli) << joined(emu.process);
+                      << joined(cli) << emu.allLines();
     std::printf("[ figure ] coils at zero %.0f ms after the last frame\n",
                 ms(zero_at - stalled_at));
 

@@ -15,39 +15,20 @@
 #include <utility>
 #include <vector>
 
-#include "ChildProcess.h"
 #include "microsteer/pipeline/LockstepRunner.h"
+#include "support/ChildProcess.h"
+#include "support/EmulatorOnPty.h"
 
 namespace microsteer::pipeline {
 namespace {
 
 using namespace std::chrono_literals;
 using microsteer::testing::ChildProcess;
+using microsteer::testing::EmulatorOnPty;
 
-struct Emulator {
-    ChildProcess process;
-    std::string pty;
-    explicit Emulator(std::vector<std::string> args = {})
-        : process(MICROSTEER_EMULATOR_EXE, std::move(args)) {
-        if (process.waitForLine("/dev/", 10s))
-            pty = process.lines().front();
-    }
-    std::size_t count(std::string_view needle) const {
-        std::size_t n = 0;
-        for (const std::string& line : process.lines())
-            n += line.find(needle) != std::string::npos ? 1 : 0;
-        return n;
-    }
-    // The emulator logs from its own process: give a line that is on its way a moment.
-    std::size_t countSettled(std::string_view needle) const {
-        std::this_thread::sleep_for(100ms);
-        return count(needle);
-    }
-};
-
-PipelineSettings rollingOn(const Emulator& emu) {
+PipelineSettings rollingOn(const EmulatorOnPty& emu) {
     PipelineSettings settings;
-    settings.coils.spec = "tty:" + emu.pty;
+    settings.coils.spec = emu.coilSpec();
     settings.field.mode = FieldMode::Rolling;
     settings.field.rolling_amplitude_mT = 2.0;  // reached in 0.1 s at 20 mT/s: 3 frames
     settings.field.rolling_frequency_Hz = 1.5;
@@ -60,8 +41,7 @@ void steps(LockstepRunner& runner, int n) {
 }
 
 TEST(DeviceRenderedRolling, OneWaveformPerChangeNotOneCommandPerFrame) {
-    Emulator emu;
-    ASSERT_FALSE(emu.pty.empty());
+    EmulatorOnPty emu;
     PipelineSettings settings = rollingOn(emu);
     Result<Devices> devices = openDevices(settings);
     ASSERT_TRUE(devices.ok()) << devices.error().message;
@@ -97,17 +77,16 @@ TEST(DeviceRenderedRolling, OneWaveformPerChangeNotOneCommandPerFrame) {
     EXPECT_EQ(runner.core().fault(), std::nullopt);
 
     // Disarm: zeros, the rendering stops on the amplifier.
-    const std::size_t before = emu.process.lineCount();
+    const std::size_t before = emu.process().lineCount();
     runner.post(Disarm{});
     steps(runner, 2);
-    EXPECT_TRUE(emu.process.waitForLine("waveform stopped", 3s, before));
+    EXPECT_TRUE(emu.process().waitForLine("waveform stopped", 3s, before));
     EXPECT_EQ(runner.telemetry().field_rendering, "");
     runner.stopCoils();
 }
 
 TEST(DeviceRenderedRolling, ALoopThatStopsSteppingEndsTheRenderedField) {
-    Emulator emu;
-    ASSERT_FALSE(emu.pty.empty());
+    EmulatorOnPty emu;
     PipelineSettings settings = rollingOn(emu);
     Result<Devices> devices = openDevices(settings);
     ASSERT_TRUE(devices.ok()) << devices.error().message;
@@ -116,17 +95,16 @@ TEST(DeviceRenderedRolling, ALoopThatStopsSteppingEndsTheRenderedField) {
     runner.post(Arm{});
     steps(runner, 10);
     ASSERT_EQ(runner.telemetry().field_rendering, "device");
-    const std::size_t before = emu.process.lineCount();
+    const std::size_t before = emu.process().lineCount();
     // Nobody steps: no refresh, no heartbeat past the driver's command lifetime (500 ms).
-    const auto stopped = emu.process.waitForLine("waveform stopped", 5s, before);
+    const auto stopped = emu.process().waitForLine("waveform stopped", 5s, before);
     ASSERT_TRUE(stopped) << "the amplifier still renders a field nobody refreshes";
-    EXPECT_TRUE(emu.process.waitForLine("every coil at zero", 3s, before));
+    EXPECT_TRUE(emu.process().waitForLine("every coil at zero", 3s, before));
     EXPECT_EQ(emu.count("watchdog zeroed"), 0u) << "the host stopped it before the watchdog";
 }
 
 TEST(DeviceRenderedRolling, AnAmplifierWithASmallLimitGetsAWaveformScaledToIt) {
-    Emulator emu({"--max-current", "0.5"});
-    ASSERT_FALSE(emu.pty.empty());
+    EmulatorOnPty emu({"--max-current", "0.5"});
     PipelineSettings settings = rollingOn(emu);
     settings.field.rolling_amplitude_mT = 20.0;  // far more than 0.5 A makes
     settings.field.rolling_amplitude_rate_mT_s = 1000.0;
@@ -156,8 +134,7 @@ TEST(DeviceRenderedRolling, AnAmplifierWithASmallLimitGetsAWaveformScaledToIt) {
 
 void expectHostSampledFallback(const std::vector<std::string>& emulator_args, std::string_view why,
                                std::string protocol = "v1") {
-    Emulator emu(emulator_args);
-    ASSERT_FALSE(emu.pty.empty());
+    EmulatorOnPty emu(emulator_args);
     PipelineSettings settings = rollingOn(emu);
     settings.coils.protocol = std::move(protocol);
     Result<Devices> devices = openDevices(settings);
@@ -203,8 +180,7 @@ TEST(DeviceRenderedRolling, ANackUnknownTypeFallsBackToSetCurrentsForTheSession)
 // command per change of the waveform (the emulator logs each command whose slots changed), not
 // one a frame.
 TEST(DeviceRenderedRolling, TheLabFirmwareRollsFromItsOwnSlotsNotFromAStaircase) {
-    Emulator emu({"--protocol", "serialtransfer", "--log-slots", "yes"});
-    ASSERT_FALSE(emu.pty.empty());
+    EmulatorOnPty emu({"--protocol", "serialtransfer", "--log-slots", "yes"});
     PipelineSettings settings = rollingOn(emu);
     settings.coils.protocol = "serialtransfer";
     Result<Devices> devices = openDevices(settings);

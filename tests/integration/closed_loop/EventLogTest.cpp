@@ -17,25 +17,17 @@
 #include <utility>
 #include <vector>
 
-#include "ChildProcess.h"
 #include "microsteer/pipeline/ClosedLoop.h"
 #include "microsteer/pipeline/LockstepRunner.h"
+#include "support/ChildProcess.h"
+#include "support/EmulatorOnPty.h"
 
 namespace microsteer::pipeline {
 namespace {
 
 using namespace std::chrono_literals;
 using microsteer::testing::ChildProcess;
-
-struct Emulator {
-    ChildProcess process;
-    std::string pty;
-    explicit Emulator(std::vector<std::string> args = {})
-        : process(MICROSTEER_EMULATOR_EXE, std::move(args)) {
-        if (process.waitForLine("/dev/", 10s))
-            pty = process.lines().front();
-    }
-};
+using microsteer::testing::EmulatorOnPty;
 
 using Step = std::pair<std::string, std::string>;  // device, operation
 
@@ -66,10 +58,9 @@ const DeviceEvent* find(const std::vector<DeviceEvent>& events, std::string_view
 }
 
 TEST(EventLog, ALoopOnTheSimulatorAndTheEmulatorLogsItsDevicesInOrder) {
-    Emulator emu;
-    ASSERT_FALSE(emu.pty.empty()) << "the emulator printed no pty path";
+    EmulatorOnPty emu;
     PipelineSettings settings;
-    settings.coils.spec = "tty:" + emu.pty;
+    settings.coils.spec = emu.coilSpec();
     Result<Devices> devices = openDevices(settings);
     ASSERT_TRUE(devices.ok()) << devices.error().message;
     const std::shared_ptr<DeviceEventLog> log = devices->events;
@@ -93,7 +84,7 @@ TEST(EventLog, ALoopOnTheSimulatorAndTheEmulatorLogsItsDevicesInOrder) {
     runner.stopCoils();
 
     const std::vector<DeviceEvent> events = log->readAfter(0, 1000);
-    const std::string coils = "coils: tty:" + emu.pty;
+    const std::string coils = "coils: " + emu.coilSpec();
     EXPECT_TRUE(inOrder(events, {{"source: sim", "open"},
                                  {coils, "connect"},
                                  {"loop", "start"},
@@ -193,11 +184,10 @@ std::string allLines(const ChildProcess& p) {
 }
 
 TEST(EventLog, AnInjectedFaultReachesVerboseAndTheRecordingsEventsFile) {
-    Emulator emu({"--fault-clock", "arm", "--overcurrent-at", "1"});
-    ASSERT_FALSE(emu.pty.empty());
+    EmulatorOnPty emu({"--fault-clock", "arm", "--overcurrent-at", "1"});
     Folder folder;
     ChildProcess cli(MICROSTEER_CLI_PATH,
-                     {"run", "--coils", "tty:" + emu.pty, "--frames", "1000000", "--seed", "8",
+                     {"run", "--coils", emu.coilSpec(), "--frames", "1000000", "--seed", "8",
                       "--select", "639.5,511.5", "--target", "260.7,176.4", "--arm", "--verbose",
                       "--log", folder.path().string()},
                      ChildProcess::Stderr::IntoLines);
@@ -206,7 +196,7 @@ TEST(EventLog, AnInjectedFaultReachesVerboseAndTheRecordingsEventsFile) {
     const std::string output = allLines(cli);
     ASSERT_TRUE(WIFEXITED(*status)) << output;
     EXPECT_EQ(WEXITSTATUS(*status), 3) << output;
-    const std::string coils = "coils: tty:" + emu.pty;
+    const std::string coils = "coils: " + emu.coilSpec();
     // --verbose: one line an event, as it happens, before the summary.
     const auto connect = cli.waitForLine("microsteer-cli run: event ", 1s);
     ASSERT_TRUE(connect) << output;
@@ -233,10 +223,9 @@ TEST(EventLog, AnInjectedFaultReachesVerboseAndTheRecordingsEventsFile) {
 }
 
 TEST(EventLog, AnAmplifierWithASmallerLimitShowsAsALimitHit) {
-    Emulator emu({"--max-current", "0.5"});
-    ASSERT_FALSE(emu.pty.empty());
+    EmulatorOnPty emu({"--max-current", "0.5"});
     ChildProcess cli(MICROSTEER_CLI_PATH,
-                     {"run", "--coils", "tty:" + emu.pty, "--frames", "120", "--seed", "8",
+                     {"run", "--coils", emu.coilSpec(), "--frames", "120", "--seed", "8",
                       "--select", "639.5,511.5", "--target", "260.7,176.4", "--arm", "--verbose"},
                      ChildProcess::Stderr::IntoLines);
     const std::optional<int> status = cli.wait(60s);
@@ -245,7 +234,7 @@ TEST(EventLog, AnAmplifierWithASmallerLimitShowsAsALimitHit) {
     EXPECT_EQ(*status, 0) << output;
     const auto limit = cli.waitForLine("  limit hit: current limit reached", 1s);
     ASSERT_TRUE(limit) << output;
-    EXPECT_NE(limit->find("warning coils: tty:" + emu.pty), std::string::npos) << *limit;
+    EXPECT_NE(limit->find("warning coils: " + emu.coilSpec()), std::string::npos) << *limit;
     // Without --verbose nothing of it is printed.
     ChildProcess quiet(MICROSTEER_CLI_PATH,
                        {"run", "--frames", "5", "--select", "639.5,511.5", "--arm"},

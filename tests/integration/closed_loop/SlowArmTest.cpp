@@ -18,33 +18,16 @@
 #include <utility>
 #include <vector>
 
-#include "ChildProcess.h"
 #include "microsteer/pipeline/ClosedLoop.h"
+#include "support/ChildProcess.h"
+#include "support/EmulatorOnPty.h"
 
 namespace microsteer::pipeline {
 namespace {
 
 using namespace std::chrono_literals;
 using microsteer::testing::ChildProcess;
-
-struct Emulator {
-    ChildProcess process;
-    std::string pty;
-    explicit Emulator(std::vector<std::string> args)
-        : process(MICROSTEER_EMULATOR_EXE, std::move(args)) {
-        if (process.waitForLine("/dev/", 10s))
-            pty = process.lines().front();
-    }
-    // The index of the first line containing `needle`, if any.
-    std::optional<std::size_t> lineOf(std::string_view needle) const {
-        const std::vector<std::string> lines = process.lines();
-        for (std::size_t i = 0; i < lines.size(); ++i) {
-            if (lines[i].find(needle) != std::string::npos)
-                return i;
-        }
-        return std::nullopt;
-    }
-};
+using microsteer::testing::EmulatorOnPty;
 
 // What the loop thread did while the arm request was out, counted in its frame observer.
 struct ArmingWatch {
@@ -53,11 +36,11 @@ struct ArmingWatch {
     std::atomic<int> frames_field_on{0};
 };
 
-PipelineSettings realTimeOn(const Emulator& emu) {
+PipelineSettings realTimeOn(const EmulatorOnPty& emu) {
     PipelineSettings settings;
     settings.simulation.realtime = true;  // paced at 30 fps, the threaded loop as in the app
     settings.simulation.seed = 3;
-    settings.coils.spec = "tty:" + emu.pty;
+    settings.coils.spec = emu.coilSpec();
     return settings;
 }
 
@@ -104,8 +87,7 @@ bool waitFor(const ClosedLoop& loop, auto condition, std::chrono::seconds limit 
 }
 
 TEST(SlowAmplifierArm, TheLoopSteersOnWithTheFieldOffUntilTheAmplifierConfirms) {
-    Emulator emu({"--arm-delay", "1"});
-    ASSERT_FALSE(emu.pty.empty());
+    EmulatorOnPty emu({"--arm-delay", "1"});
     const PipelineSettings settings = realTimeOn(emu);
     const ImageToLab image_to_lab = settings.simulation.imageToLab();
     ArmingWatch watch;
@@ -139,15 +121,15 @@ TEST(SlowAmplifierArm, TheLoopSteersOnWithTheFieldOffUntilTheAmplifierConfirms) 
     ASSERT_TRUE(held && armed && energised) << "the emulator's log lacks held/armed/energised";
     EXPECT_LT(*held, *armed);
     EXPECT_LT(*armed, *energised);
-    const std::optional<double> held_s = microsteer::testing::logTime(emu.process.lines()[*held]);
-    const std::optional<double> armed_s = microsteer::testing::logTime(emu.process.lines()[*armed]);
+    const std::optional<double> held_s = microsteer::testing::logTime(emu.process().lines()[*held]);
+    const std::optional<double> armed_s =
+        microsteer::testing::logTime(emu.process().lines()[*armed]);
     ASSERT_TRUE(held_s && armed_s);
     EXPECT_GE(*armed_s - *held_s, 0.999);  // the emulator's own clock: its delay, not our speed
 }
 
 TEST(SlowAmplifierArm, ADisarmWhileTheArmIsPendingCancelsIt) {
-    Emulator emu({"--arm-delay", "1"});
-    ASSERT_FALSE(emu.pty.empty());
+    EmulatorOnPty emu({"--arm-delay", "1"});
     const PipelineSettings settings = realTimeOn(emu);
     ArmingWatch watch;
     std::unique_ptr<ClosedLoop> loop = startedLoop(settings, watch, {Arm{}});
@@ -155,12 +137,12 @@ TEST(SlowAmplifierArm, ADisarmWhileTheArmIsPendingCancelsIt) {
     ASSERT_TRUE(waitFor(*loop, [](const LoopSnapshot& s) {
         return s.telemetry.field_off_reason == FieldOffReason::Arming;
     }));
-    ASSERT_TRUE(emu.process.waitForLine("ARM held", 5s));  // the ARM is on the wire
+    ASSERT_TRUE(emu.process().waitForLine("ARM held", 5s));  // the ARM is on the wire
     ASSERT_TRUE(loop->post(Disarm{}).ok());
     ASSERT_TRUE(waitFor(*loop, [](const LoopSnapshot& s) {
         return s.telemetry.field_off_reason == FieldOffReason::NotArmed;
     }));
-    ASSERT_TRUE(emu.process.waitForLine("ARM cancelled by DISARM", 5s));
+    ASSERT_TRUE(emu.process().waitForLine("ARM cancelled by DISARM", 5s));
     // Past the amplifier's delay and the driver's resends: it stays disarmed.
     std::this_thread::sleep_for(1500ms);
     const std::shared_ptr<const LoopSnapshot> last = loop->latestSnapshot();

@@ -5,8 +5,10 @@ microsteer_target_defaults(microsteer-coils-pty-host)
 
 # Like microsteer_add_gtest, plus RUN_SERIAL: these tests measure link behaviour in time and
 # each starts processes; running them next to each other would only add noise.
-add_executable(microsteer_coils_pty_tests ChildProcess.cpp CoilLinkPtyTest.cpp WakeupPtyTest.cpp
-  WaveformPtyTest.cpp WaveformDriverPtyTest.cpp RollingSlotsPtyTest.cpp)
+add_executable(microsteer_coils_pty_tests ${PROJECT_SOURCE_DIR}/tests/support/ChildProcess.cpp
+  CoilLinkPtyTest.cpp WakeupPtyTest.cpp WaveformPtyTest.cpp WaveformDriverPtyTest.cpp
+  RollingSlotsPtyTest.cpp)
+target_include_directories(microsteer_coils_pty_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(microsteer_coils_pty_tests PRIVATE microsteer_coils GTest::gtest
   GTest::gtest_main)
 target_compile_definitions(microsteer_coils_pty_tests PRIVATE

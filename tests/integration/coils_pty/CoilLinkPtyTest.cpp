@@ -12,8 +12,8 @@
 #include <string>
 #include <thread>
 
-#include "ChildProcess.h"
 #include "microsteer/coils/OpenAmplifier.h"
+#include "support/ChildProcess.h"
 
 namespace {
 
@@ -177,8 +177,8 @@ TEST_P(CoilLinkPty, EmulatorStallMakesTheHostTimeOutAndSafeStop) {
     EXPECT_FALSE(s.armed);
     EXPECT_NE(s.fault_flags & bit(CoilFault::LinkLost), 0u);
     // v1 answers each request; main_new_arduino streams its status every 20 ms on its own.
-    const char* why = GetParam() == WireProtocol::V1 ? "stopped answering"
-                                                     : "no status from the firmware";
+    const char* why =
+        GetParam() == WireProtocol::V1 ? "stopped answering" : "no status from the firmware";
     EXPECT_NE(s.message.find(why), std::string::npos) << s.message;
     EXPECT_TRUE(s.commanded_A == CoilCurrents_A{});
     EXPECT_FALSE(d->apply(pattern(0)).ok());  // re-arming is explicit

@@ -17,10 +17,10 @@
 #include <thread>
 #include <vector>
 
-#include "ChildProcess.h"
 #include "microsteer/coils/FieldCommander.h"
 #include "microsteer/coils/OpenAmplifier.h"
 #include "microsteer/core/Angles.h"
+#include "support/ChildProcess.h"
 
 namespace {
 

@@ -15,9 +15,9 @@
 #include <thread>
 #include <vector>
 
-#include "ChildProcess.h"
 #include "microsteer/coils/AmplifierDriver.h"
 #include "microsteer/coils/OpenAmplifier.h"
+#include "support/ChildProcess.h"
 
 namespace {
 

@@ -14,9 +14,9 @@
 #include <thread>
 #include <vector>
 
-#include "ChildProcess.h"
 #include "microsteer/coils/PosixSerialTransport.h"
 #include "microsteer/coils/ProtocolV1.h"
+#include "support/ChildProcess.h"
 
 namespace {
 
