@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <filesystem>
@@ -63,7 +64,9 @@ Outcome runBounded(const std::vector<std::string>& args) {
 }
 
 std::filesystem::path writeTemp(const std::string& name, const std::string& text) {
-    const auto path = std::filesystem::temp_directory_path() / ("microsteer_absurd_" + name);
+    // One name per test process: ctest runs these tests side by side, each in its own process.
+    const auto path = std::filesystem::temp_directory_path() /
+                      ("microsteer_absurd_" + std::to_string(::getpid()) + "_" + name);
     std::ofstream(path) << text;
     return path;
 }
