@@ -296,8 +296,13 @@ class EmulatedAmplifier {
             const int r = ::poll(&p, 1, 1);
             if (stalled_)
                 continue;
-            if (r > 0 && (p.revents & POLLIN))
+            // Bring the coils up to the moment the request is read, so a STATUS measures them
+            // after it was asked, as an ADC read on request does; the last tick may be old on
+            // a loaded machine (this thread preempted between it and the poll).
+            if (r > 0 && (p.revents & POLLIN)) {
+                amp_.tick(now());
                 receive();
+            }
             amp_.tick(now());
             send(amp_.takeOutput());
             for (const auto& e : amp_.takeEvents())
