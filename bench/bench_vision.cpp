@@ -25,6 +25,8 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 #include "microsteer/core/GroundTruth.h"
 #include "microsteer/sim/BrightFieldRenderer.h"
 #include "microsteer/sim/SimulationSettings.h"
@@ -89,17 +91,17 @@ BENCHMARK(BM_RoiTracking)->Args({1280, 1024})->Args({2048, 1536})->Unit(benchmar
 // detection it is compared with, so the ratio holds however loaded the machine is.
 class MemoryPassRatio {
   public:
-    explicit MemoryPassRatio(const cv::Mat& image)
-        : image_(image), copy_(image.total() * image.elemSize()) {
+    explicit MemoryPassRatio(const cv::Mat& image) : copy_(image.total() * image.elemSize()) {
         detect_s_.reserve(1 << 16);
         memcpy_s_.reserve(1 << 16);
     }
-    // Times one memcpy of the frame, then `detect()`; returns the detection's seconds.
+    // Times one memcpy of `copied` (a frame of the same size), then `detect()`; returns the
+    // detection's seconds.
     template <class Detect>
-    double time(Detect&& detect) {
+    double time(const cv::Mat& copied, Detect&& detect) {
         using Clock = std::chrono::steady_clock;
         const auto t0 = Clock::now();
-        std::memcpy(copy_.data(), image_.data, copy_.size());
+        std::memcpy(copy_.data(), copied.data, copy_.size());
         benchmark::ClobberMemory();
         const auto t1 = Clock::now();
         detect();
@@ -129,26 +131,96 @@ class MemoryPassRatio {
     }
 
   private:
-    const cv::Mat& image_;
     std::vector<unsigned char> copy_;
     std::vector<double> detect_s_;
     std::vector<double> memcpy_s_;
 };
 
+// The last level cache in bytes: the highest level sysfs lists for cpu0, else what the C
+// library reads from cpuid, else 32 MiB.
+std::size_t lastLevelCacheBytes() {
+    std::size_t best = 0;
+    int best_level = 0;
+    const std::filesystem::path dir = "/sys/devices/system/cpu/cpu0/cache";
+    for (int i = 0; i < 16; ++i) {
+        const std::filesystem::path index = dir / ("index" + std::to_string(i));
+        std::ifstream level_in(index / "level");
+        std::ifstream size_in(index / "size");
+        int level = 0;
+        std::size_t size = 0;
+        std::string unit;
+        if (!(level_in >> level) || !(size_in >> size))
+            continue;
+        size_in >> unit;
+        size *= unit == "K" ? 1024 : unit == "M" ? 1024 * 1024 : 1;
+        if (level >= best_level) {
+            best_level = level;
+            best = size;
+        }
+    }
+    if (best == 0) {
+        for (const int name : {_SC_LEVEL3_CACHE_SIZE, _SC_LEVEL2_CACHE_SIZE}) {
+            const long v = sysconf(name);
+            if (v > 0) {
+                best = static_cast<std::size_t>(v);
+                break;
+            }
+        }
+    }
+    return best > 0 ? best : std::size_t{32} << 20;
+}
+
+// Copies of one frame, each its own buffer, 2 × the last level cache (at least 256 MiB) in all:
+// taken in turn, each was last touched a whole cache's worth of other frames ago, so it comes
+// from memory as a camera's DMA buffer does.
+class ColdFrames {
+  public:
+    explicit ColdFrames(const cv::Mat& image) : cache_bytes_(lastLevelCacheBytes()) {
+        const std::size_t frame = image.total() * image.elemSize();
+        const std::size_t total = std::max(2 * cache_bytes_, std::size_t{256} << 20);
+        const std::size_t n = std::max<std::size_t>(4, 2 * ((total / frame + 1) / 2 + 1));
+        frames_.reserve(n);
+        for (std::size_t i = 0; i < n; ++i)
+            frames_.push_back(image.clone());
+    }
+    // The next frame (cyclically); an even count, so memcpy and detection alternate
+    // between their own halves and never read a frame the other just read.
+    const cv::Mat& next() {
+        const cv::Mat& f = frames_[next_];
+        next_ = (next_ + 1) % frames_.size();
+        return f;
+    }
+    void report(benchmark::State& state) const {
+        state.counters["llc_MiB"] = static_cast<double>(cache_bytes_) / (1 << 20);
+        state.counters["frames_rotated"] = static_cast<double>(frames_.size());
+    }
+
+  private:
+    std::size_t cache_bytes_;
+    std::vector<cv::Mat> frames_;
+    std::size_t next_{0};
+};
+
 // Full-frame detection of a simulated frame; arguments: width, height, threads (1: one band on
-// the calling thread; 2: two row bands, one on the detector's persistent worker).
-void BM_FullFrameDetection(benchmark::State& state) {
+// the calling thread; 2: two row bands, one on the detector's persistent worker). Warm: the
+// same frame every iteration, in the cache (the memcpy too: the optimistic floor). Cold (`cold`
+// true): memcpy and detection each read a frame that is not in the cache (ColdFrames), as a
+// frame fresh from the camera is.
+void fullFrameDetection(benchmark::State& state, bool cold) {
     cv::setNumThreads(1);
     PixelVec robot;
     const cv::Mat image =
         simulatedFrame(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)), robot);
+    std::unique_ptr<ColdFrames> frames = cold ? std::make_unique<ColdFrames>(image) : nullptr;
     BlobDetector detector{DetectorSettings{}};
     detector.setThreads(static_cast<int>(state.range(2)));
     std::vector<Detection> dets;
     MemoryPassRatio ratio(image);
     for (auto _ : state) {
-        state.SetIterationTime(ratio.time([&] {
-            if (!detector.detect(image, dets))
+        const cv::Mat& copied = frames ? frames->next() : image;
+        const cv::Mat& detected = frames ? frames->next() : image;
+        state.SetIterationTime(ratio.time(copied, [&] {
+            if (!detector.detect(detected, dets))
                 state.SkipWithError("detect failed");
             benchmark::DoNotOptimize(dets.data());
         }));
@@ -156,17 +228,29 @@ void BM_FullFrameDetection(benchmark::State& state) {
     state.counters["detections"] = static_cast<double>(dets.size());
     state.counters["bands"] = detector.lastBands();
     ratio.report(state);
+    if (frames)
+        frames->report(state);
 }
-BENCHMARK(BM_FullFrameDetection)
-    ->ArgNames({"w", "h", "threads"})
-    ->Args({1280, 1024, 1})
-    ->Args({2048, 1536, 1})
-    ->Args({4096, 3000, 1})
-    ->Args({1280, 1024, 2})
-    ->Args({2048, 1536, 2})
-    ->Args({4096, 3000, 2})
-    ->UseManualTime()
-    ->Unit(benchmark::kMillisecond);
+
+void BM_FullFrameDetection(benchmark::State& state) {
+    fullFrameDetection(state, false);
+}
+
+void BM_FullFrameDetectionCold(benchmark::State& state) {
+    fullFrameDetection(state, true);
+}
+
+void fullFrameSizes(benchmark::internal::Benchmark* b) {
+    b->ArgNames({"w", "h", "threads"});
+    for (const int threads : {1, 2}) {
+        b->Args({1280, 1024, threads});
+        b->Args({2048, 1536, threads});
+        b->Args({4096, 3000, threads});
+    }
+    b->UseManualTime()->Unit(benchmark::kMillisecond);
+}
+BENCHMARK(BM_FullFrameDetection)->Apply(fullFrameSizes);
+BENCHMARK(BM_FullFrameDetectionCold)->Apply(fullFrameSizes);
 
 // ---- bulk_water: ours against SimpleBlobDetector --------------------------------------------
 
@@ -250,7 +334,7 @@ void BM_BulkWater_Ours(benchmark::State& state) {
     std::size_t f = 0;
     MemoryPassRatio ratio(data->green[0]);  // every frame has the same size
     for (auto _ : state) {
-        state.SetIterationTime(ratio.time([&] {
+        state.SetIterationTime(ratio.time(data->green[0], [&] {
             if (!detector.detect(data->green[f], dets))
                 state.SkipWithError("detect failed");
             benchmark::DoNotOptimize(dets.data());
