@@ -16,11 +16,11 @@ constexpr double kMadToSigma = 1.4826;
 // Deviations beyond this many MADs (≈ 2.7 sigma) count towards the tails.
 constexpr float kTailMads = 4.0f;
 
-// The k-th smallest (0-based) of the values counted in a 256-bin histogram: what
-// std::nth_element returns at index k, in O(256).
-int selectFromHistogram(const std::array<int, 256>& h, int k) {
+// The k-th smallest (0-based) of the values counted in a 256-bin histogram whose counts are
+// zero outside [lo, hi]: what std::nth_element returns at index k, in O(hi − lo).
+int selectFromHistogram(const std::array<int, 256>& h, int k, int lo, int hi) {
     int cum = 0;
-    for (int v = 0; v < 256; ++v) {
+    for (int v = lo; v <= hi; ++v) {
         cum += h[static_cast<std::size_t>(v)];
         if (cum > k)
             return v;
@@ -39,36 +39,51 @@ struct TileStatistics {
 };
 
 // One tile of an 8-bit plane: median and MAD from a histogram, exactly what nth_element gives.
+// Every loop over the bins spans only the sampled values' range (a tile's are a few dozen grey
+// levels of the 256), the same sums in the same order.
 TileStatistics tileFromHistogram(const cv::Mat& plane, int x0, int x1, int y0, int y1, int sx,
                                  int sy) {
     std::array<int, 256> hist{};
     int n = 0;
+    int lo = 255;
+    int hi = 0;
     for (int y = y0 + sy / 2; y < y1; y += sy) {
         const unsigned char* row = plane.ptr<unsigned char>(y);
         for (int x = x0 + sx / 2; x < x1; x += sx) {
-            ++hist[row[x]];
+            const int v = row[x];
+            ++hist[static_cast<std::size_t>(v)];
+            lo = std::min(lo, v);
+            hi = std::max(hi, v);
             ++n;
         }
     }
-    const int m = selectFromHistogram(hist, n / 2);
-    std::array<int, 256> dev{};
+    if (n == 0) {
+        lo = 0;
+        hi = 255;
+    }
+    const int m = selectFromHistogram(hist, n / 2, lo, hi);
+    // Deviations from the median: none beyond the farther end of the range.
+    const int max_dev = std::max(m - lo, hi - m);
+    std::array<int, 256> dev;
     dev[0] = hist[static_cast<std::size_t>(m)];
-    for (int k = 1; k < 256; ++k) {
+    for (int k = 1; k <= max_dev; ++k) {
         dev[static_cast<std::size_t>(k)] =
             (m + k < 256 ? hist[static_cast<std::size_t>(m + k)] : 0) +
             (m - k >= 0 ? hist[static_cast<std::size_t>(m - k)] : 0);
     }
-    TileStatistics t{static_cast<float>(m), static_cast<float>(selectFromHistogram(dev, n / 2)),
-                     0.0, 0.0, 0.0};
+    TileStatistics t{static_cast<float>(m),
+                     static_cast<float>(selectFromHistogram(dev, n / 2, 0, max_dev)), 0.0, 0.0,
+                     0.0};
     int first = -1;
     int gcd = 0;
-    for (int v = 0; v < 256; ++v) {
+    for (int v = lo; v <= hi; ++v) {
         const int count = hist[static_cast<std::size_t>(v)];
         if (count == 0)
             continue;
         if (first < 0)
             first = v;
-        gcd = std::gcd(gcd, v - first);
+        if (gcd != 1)  // gcd(1, anything) is 1: almost every tile is there after two values
+            gcd = std::gcd(gcd, v - first);
         const float d = static_cast<float>(v) - t.median;
         if (d < -kTailMads * t.mad - 1.0f)
             t.dark_moment -= static_cast<double>(count) * d * d * d;

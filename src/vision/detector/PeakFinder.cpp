@@ -5,6 +5,10 @@
 #include <cstdint>
 #include <cstring>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace microsteer::vision {
 
 void PeakFinder::begin(int cols, int rows, float floor, int radius, int keep_begin, int keep_end) {
@@ -15,42 +19,45 @@ void PeakFinder::begin(int cols, int rows, float floor, int radius, int keep_beg
     pending_.clear();
     // Candidates are map pixels and the pending ones are at most the map rows within the
     // separation: those bounds are reserved once per map size, so the buffers never grow in
-    // steady state, however the scene changes. The flags are padded to whole 8-byte words.
+    // steady state, however the scene changes.
     const auto c = static_cast<std::size_t>(cols);
     pending_.reserve(c * static_cast<std::size_t>(radius_ + 1));
     candidates_.reserve(c * static_cast<std::size_t>(rows));
-    row_flags_.assign(c + 8, 0);
 }
 
 void PeakFinder::flagRow(const CandidateMap& map, int y) {
-    // Above the floor and not below either horizontal neighbour, branch-free (it vectorises),
-    // while the row just computed is in the cache; the few flagged pixels are listed.
+    // Above the floor and not below either horizontal neighbour, while the row just computed is
+    // in the cache; the few flagged pixels are listed in raster order. Four columns at a time
+    // with SSE2 (baseline x86-64): the same comparisons, as a bit mask that is usually zero.
     const int w = map.cols;
     const float* s = map.row(y);
     const float floor = floor_;
-    unsigned char* flags = row_flags_.data();
-    flags[0] = (s[0] >= floor) & (w < 2 || s[0] >= s[1]);
-    for (int x = 1; x < w - 1; ++x)
-        flags[x] = (s[x] >= floor) & (s[x] >= s[x - 1]) & (s[x] >= s[x + 1]);
-    if (w > 1)
-        flags[w - 1] = (s[w - 1] >= floor) & (s[w - 1] >= s[w - 2]);
-    for (int x0 = 0; x0 < w; x0 += 8) {
-        std::uint64_t word;
-        std::memcpy(&word, flags + x0, sizeof word);
-        // Each set byte is 0x01; walk the set bits, first byte first.
-        while (word != 0) {
-            int byte = 0;
-            if constexpr (std::endian::native == std::endian::little) {
-                byte = std::countr_zero(word) / 8;
-                word &= word - 1;
-            } else {
-                const int lead = std::countl_zero(word);
-                byte = lead / 8;
-                word ^= std::uint64_t{1} << (63 - lead);
-            }
-            if (x0 + byte < w)
-                pending_.push_back({x0 + byte, y});
+    const auto flagged = [&](int x) {
+        return s[x] >= floor && (x == 0 || s[x] >= s[x - 1]) && (x == w - 1 || s[x] >= s[x + 1]);
+    };
+    if (w > 0 && flagged(0))
+        pending_.push_back({0, y});
+    int x = 1;
+#if defined(__SSE2__)
+    const __m128 f = _mm_set1_ps(floor);
+    for (; x + 4 <= w - 1; x += 4) {
+        const __m128 v = _mm_loadu_ps(s + x);
+        const __m128 above = _mm_cmpge_ps(v, f);
+        if (_mm_movemask_ps(above) == 0)
+            continue;
+        const __m128 left = _mm_cmpge_ps(v, _mm_loadu_ps(s + x - 1));
+        const __m128 right = _mm_cmpge_ps(v, _mm_loadu_ps(s + x + 1));
+        unsigned bits =
+            static_cast<unsigned>(_mm_movemask_ps(_mm_and_ps(above, _mm_and_ps(left, right))));
+        while (bits != 0) {
+            pending_.push_back({x + std::countr_zero(bits), y});
+            bits &= bits - 1;
         }
+    }
+#endif
+    for (; x < w; ++x) {
+        if (flagged(x))
+            pending_.push_back({x, y});
     }
 }
 

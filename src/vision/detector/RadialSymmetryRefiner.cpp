@@ -9,6 +9,15 @@ namespace microsteer::vision {
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
+
+// out[x] = in[x − stride] + in[x] + in[x + stride] for x in [1, w − 1).
+void verticalSum3(const float* __restrict in, std::size_t stride, int w, float* __restrict out) {
+    const float* __restrict up = in - stride;
+    const float* __restrict down = in + stride;
+    for (int x = 1; x < w - 1; ++x)
+        out[x] = up[x] + in[x] + down[x];
+}
+
 }  // namespace
 
 RadialSymmetryRefiner::RadialSymmetryRefiner(const DetectorSettings& settings,
@@ -110,13 +119,13 @@ void RadialSymmetryRefiner::smoothedGradients(int ww, int wh) {
             hy[x] = gy[x - 1] + gy[x] + gy[x + 1];
         }
     }
-    // The smoothed gradients overwrite the raw ones (rows 1..gh-2, columns 1..gw-2).
+    // The smoothed gradients overwrite the raw ones (rows 1..gh-2, columns 1..gw-2). The
+    // buffers are distinct (restrict): the compiler vectorises instead of checking aliasing
+    // per element; each value is the same three additions in the same order.
     for (int y = 1; y < gh - 1; ++y) {
         const std::size_t o = static_cast<std::size_t>(y) * gw;
-        for (int x = 1; x < gw - 1; ++x) {
-            grad_x_[o + x] = row_sum_x_[o - gw + x] + row_sum_x_[o + x] + row_sum_x_[o + gw + x];
-            grad_y_[o + x] = row_sum_y_[o - gw + x] + row_sum_y_[o + x] + row_sum_y_[o + gw + x];
-        }
+        verticalSum3(row_sum_x_.data() + o, gw, gw, grad_x_.data() + o);
+        verticalSum3(row_sum_y_.data() + o, gw, gw, grad_y_.data() + o);
     }
 }
 

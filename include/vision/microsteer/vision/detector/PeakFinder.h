@@ -1,10 +1,11 @@
 #pragma once
 // Stage 4 of the detector: the candidates, i.e. the local maxima of the candidate map over the
 // minimum separation that are above a floor. It works row by row while the map is produced:
-// each finished row is flagged at once, branch-free (above the floor and not below either
-// horizontal neighbour), while it is in the cache; only those few pixels (≈ 2 % of the frame
-// on bulk_water) are kept, and each is confirmed against its vertical neighbours and then its
-// whole separation window as soon as the rows below it within the separation exist.
+// each finished row is flagged at once (above the floor and not below either horizontal
+// neighbour; four columns at a time as a bit mask), while it is in the cache; only those few
+// pixels (≈ 2 % of the frame on bulk_water) are kept, and each is confirmed against its vertical
+// neighbours and then its whole separation window as soon as the rows below it within the
+// separation exist.
 
 #include <vector>
 
@@ -51,7 +52,6 @@ class PeakFinder {
     int radius_{1};
     int keep_begin_{0};
     int keep_end_{0};
-    std::vector<unsigned char> row_flags_;
     std::vector<Pixel> pending_;  // flagged map pixels not yet confirmed, in raster order
     std::vector<Candidate> candidates_;
 };
