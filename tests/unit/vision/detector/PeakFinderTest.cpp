@@ -1,5 +1,6 @@
 // The candidates are exactly the local maxima over the separation window above the floor,
-// whatever the order in which the rows arrive: checked against a brute-force dilation.
+// whatever the order in which the rows arrive: checked against a brute-force dilation, and at
+// every column of narrow rows (the edge columns and the SSE2 blocks are flagged apart).
 
 #include <gtest/gtest.h>
 
@@ -84,6 +85,24 @@ TEST(PeakFinder, NothingBelowTheFloor) {
     ASSERT_EQ(got.size(), 1u);
     EXPECT_EQ(got[0].x_px, 7);
     EXPECT_EQ(got[0].y_px, 4);
+}
+
+TEST(PeakFinder, OnePeakAtEveryColumnOfNarrowAndWideRows) {
+    // Rows of 1..13 columns: the first and last column, the four-column blocks and the columns
+    // after the last whole block are flagged by different code; each must find its peak.
+    for (int cols = 1; cols <= 13; ++cols) {
+        for (int px = 0; px < cols; ++px) {
+            CandidateMap map;
+            map.resize(cols, 3, 1);
+            for (float& v : map.values)
+                v = 0.5f;  // below the floor, and a plateau
+            map.row(1)[px] = 2.0f;
+            const std::vector<Candidate> got = rowByRow(map, 1.0f, 1);
+            ASSERT_EQ(got.size(), 1u) << cols << " columns, peak at " << px;
+            EXPECT_EQ(got[0].x_px, px);
+            EXPECT_EQ(got[0].y_px, 1);
+        }
+    }
 }
 
 TEST(PeakFinder, BeginClearsTheLastMap) {
