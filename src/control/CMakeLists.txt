@@ -2,6 +2,7 @@
 add_library(microsteer_control STATIC
   AdaptiveController.cpp
   AxialIdentification.cpp
+  CapOffsetFusion.cpp
   ControllerSettings.cpp
   GoalCheck.cpp
   HandednessCheck.cpp

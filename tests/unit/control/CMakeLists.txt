@@ -5,6 +5,7 @@ microsteer_add_gtest(microsteer_control_tests
     VelocityEstimatorTest.cpp
     OffsetEstimatorTest.cpp
     AxialOffsetTest.cpp
+    CapOffsetFusionTest.cpp
     PathToolsTest.cpp
     PathPlannerTest.cpp
     SteeringControllerTest.cpp
