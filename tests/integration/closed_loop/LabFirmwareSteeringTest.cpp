@@ -206,6 +206,19 @@ bool waitForPackets(const FirmwareUnderTest& fw, std::size_t before) {
     return true;
 }
 
+// Waits (up to 5 s) until the firmware's latest packet commands a field at all.
+bool waitForAField(const FirmwareUnderTest& fw) {
+    const auto give_up = std::chrono::steady_clock::now() + 5s;
+    for (;;) {
+        const FieldVector_mT f = firmwareField(fw.latest());
+        if (std::hypot(f.x, f.y, f.z) > 0.0)
+            return true;
+        if (std::chrono::steady_clock::now() > give_up)
+            return false;
+        std::this_thread::sleep_for(1ms);
+    }
+}
+
 TEST(LabFirmwareSteering, TheFirmwaresCoilSlotsPointWhereTheHostsFieldPointsAndZeroOnStop) {
     PipelineSettings settings;
     settings.simulation.seed = 17;
@@ -253,10 +266,15 @@ TEST(LabFirmwareSteering, TheFirmwaresCoilSlotsPointWhereTheHostsFieldPointsAndZ
         ASSERT_TRUE(waitForPackets(*firmware, before));
         const TelemetrySample& t = runner.telemetry();
         const FieldVector_mT host = t.field_commanded_mT;
-        const FirmwareUnderTest::Seen packet = firmware->latest();
-        const FieldVector_mT seen = firmwareField(packet);
         if (!t.field_on || std::hypot(host.x, host.y, host.z) == 0.0)
             continue;
+        // On a loaded machine the three packets can all be keep-alives of the command before
+        // (the I/O thread picks the new one up on its next pass): wait for a packet that
+        // carries a field. A wrong slot mapping still fails the angle below.
+        const bool carries_field = waitForAField(*firmware);
+        const FirmwareUnderTest::Seen packet = firmware->latest();
+        const FieldVector_mT seen = firmwareField(packet);
+        ASSERT_TRUE(carries_field) << "frame " << i << ": the firmware's slots stayed at zero";
         const double deg = angleDeg(seen, host);
         worst_deg = std::max(worst_deg, deg);
         worst_pwm_deg = std::max(worst_pwm_deg, angleDeg(firmwareField(packet, true), host));
